@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(rbpf-slam VERSION 0.1.0 LANGUAGES CXX)
+
+# Real-time 2D laser SLAM: a Rao-Blackwellized particle filter after
+# Grisetti, Stachniss, Burgard (2007), parallel over particles with OpenMP.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RBPF_OPENMP "Run particle-independent steps in parallel with OpenMP" ON)
+option(RBPF_BUILD_TESTS "Build the test suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 QUIET CONFIG)
+find_package(nlohmann_json 3 REQUIRED)
+if(RBPF_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Header-only vocabulary shared by every layer: poses, scans, map images.
+add_library(rbpf_types INTERFACE)
+target_include_directories(rbpf_types INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(rbpf_types INTERFACE Eigen3::Eigen)
+
+add_subdirectory(src/core)
+add_subdirectory(src/io)
+add_subdirectory(src/sim)
+add_subdirectory(src/app)
+
+if(RBPF_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # rbpf_add_test(NAME SOURCES... LIBS ...): one gtest executable per unit.
+  function(rbpf_add_test name)
+    cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+    add_executable(${name} ${T_SOURCES})
+    target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      RBPF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      RBPF_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  endfunction()
+  add_subdirectory(tests/core)
+  add_subdirectory(tests/io)
+  add_subdirectory(tests/sim)
+  add_subdirectory(tests/e2e)
+endif()

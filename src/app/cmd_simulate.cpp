@@ -1,0 +1,51 @@
+// rbpf-slam simulate [--world NAME] --out LOG: a CARMEN log from a built-in world.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "app/commands.h"
+#include "sim/simulator.h"
+
+namespace rbpf {
+namespace {
+
+struct SimulateArgs {
+  SimulatorOptions options;
+  std::string out, ground_truth, relations;
+};
+
+// "dir/name.clf" -> "dir/name" + suffix
+std::string sibling(const std::string& log, const std::string& suffix) {
+  std::filesystem::path p(log);
+  return (p.parent_path() / p.stem()).string() + suffix;
+}
+
+void run_simulate(SimulateArgs& a) {
+  if (a.ground_truth.empty()) a.ground_truth = sibling(a.out, ".gt.txt");
+  if (a.relations.empty()) a.relations = sibling(a.out, ".relations");
+  const std::filesystem::path dir = std::filesystem::path(a.out).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+  const SimulationSummary s = simulate(a.options, a.out, a.ground_truth, a.relations);
+  std::printf("world '%s': %zu scans, %.1f s, %.1f m driven\n", a.options.world.c_str(), s.scans,
+              s.duration_s, s.path_length_m);
+  std::printf("log: %s\nground truth: %s\nrelations: %s (%zu)\n", a.out.c_str(),
+              a.ground_truth.c_str(), a.relations.c_str(), s.relations);
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand("simulate", "write a CARMEN log of a robot in a built-in world");
+  std::string worlds;
+  for (const std::string& w : world_names()) worlds += (worlds.empty() ? "" : ", ") + w;
+  cmd->add_option("--world", args->options.world, "world: " + worlds)->capture_default_str();
+  cmd->add_option("--out", args->out, "CARMEN log to write")->required();
+  cmd->add_option("--ground-truth", args->ground_truth, "true trajectory (default LOG.gt.txt)");
+  cmd->add_option("--relations", args->relations, "relations file (default LOG.relations)");
+  cmd->add_option("--seed", args->options.seed, "noise seed")->capture_default_str();
+  cmd->add_option("--duration", args->options.duration_s, "seconds of driving")->capture_default_str();
+  cmd->callback([args] { run_simulate(*args); });
+}
+
+}  // namespace rbpf

@@ -1,0 +1,151 @@
+#include "app/config_fields.h"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <variant>
+#include <vector>
+
+namespace rbpf {
+namespace {
+
+using Member = std::variant<bool SlamConfig::*, int SlamConfig::*, double SlamConfig::*,
+                            uint64_t SlamConfig::*>;
+
+struct Field {
+  const char* name;
+  Member member;
+  const char* help;
+};
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> table = {
+      {"particles", &SlamConfig::particles, "number of particles N"},
+      {"threads", &SlamConfig::threads, "worker threads, 0 = all cores"},
+      {"seed", &SlamConfig::seed, "run seed for every random draw"},
+      {"max_range_m", &SlamConfig::max_range_m, "readings >= this are no-return [m]"},
+      {"usable_range_m", &SlamConfig::usable_range_m, "readings beyond are not matched [m]"},
+      {"min_range_m", &SlamConfig::min_range_m, "readings <= this are invalid [m]"},
+      {"linear_update_m", &SlamConfig::linear_update_m, "update after this much travel [m]"},
+      {"angular_update_rad", &SlamConfig::angular_update_rad, "update after this much turn [rad]"},
+      {"temporal_update_s", &SlamConfig::temporal_update_s, "update after this time, < 0 off [s]"},
+      {"srr", &SlamConfig::srr, "odometry: translation noise from translation"},
+      {"srt", &SlamConfig::srt, "odometry: rotation noise from translation"},
+      {"str", &SlamConfig::str, "odometry: translation noise from rotation"},
+      {"stt", &SlamConfig::stt, "odometry: rotation noise from rotation"},
+      {"sigma", &SlamConfig::sigma, "scan score: exp(-d^2/sigma) [m^2]"},
+      {"kernel_size", &SlamConfig::kernel_size, "endpoint search window [cells]"},
+      {"lstep_m", &SlamConfig::lstep_m, "matcher initial linear step [m]"},
+      {"astep_rad", &SlamConfig::astep_rad, "matcher initial angular step [rad]"},
+      {"iterations", &SlamConfig::iterations, "matcher step halvings"},
+      {"lsigma", &SlamConfig::lsigma, "likelihood: -d^2/lsigma per beam [m^2]"},
+      {"ogain", &SlamConfig::ogain, "likelihood smoothing gain"},
+      {"lskip", &SlamConfig::lskip, "match every (lskip+1)-th beam"},
+      {"minimum_score", &SlamConfig::minimum_score, "keep odometry below this score"},
+      {"free_cell_check", &SlamConfig::free_cell_check, "match cells with free space in front"},
+      {"resample_threshold", &SlamConfig::resample_threshold, "resample when Neff < this * N"},
+      {"delta_m", &SlamConfig::delta_m, "map cell size [m]"},
+      {"occupied_threshold", &SlamConfig::occupied_threshold, "output map occupied above [0-1]"},
+  };
+  return table;
+}
+
+const Field* find_field(const std::string& name) {
+  for (const Field& f : fields())
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+std::string known_names() {
+  std::string s;
+  for (const Field& f : fields()) s += std::string(s.empty() ? "" : ", ") + f.name;
+  return s;
+}
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw std::runtime_error(source + ": " + what);
+}
+
+void set_from_json(const Field& f, const nlohmann::json& v, SlamConfig& c,
+                   const std::string& source) {
+  const std::string key = f.name;
+  std::visit(
+      [&](auto member) {
+        using T = std::decay_t<decltype(c.*member)>;
+        if constexpr (std::is_same_v<T, bool>) {
+          if (!v.is_boolean()) fail(source, "'" + key + "' must be true or false, got " + v.dump());
+          c.*member = v.get<bool>();
+        } else if constexpr (std::is_same_v<T, double>) {
+          if (!v.is_number()) fail(source, "'" + key + "' must be a number, got " + v.dump());
+          c.*member = v.get<double>();
+        } else {
+          if (!v.is_number_integer())
+            fail(source, "'" + key + "' must be an integer, got " + v.dump());
+          if (std::is_unsigned_v<T> && v.is_number_integer() && !v.is_number_unsigned())
+            fail(source, "'" + key + "' must be >= 0, got " + v.dump());
+          const auto x = v.get<int64_t>();
+          if (std::is_same_v<T, int> && (x < INT32_MIN || x > INT32_MAX))
+            fail(source, "'" + key + "' is out of range: " + v.dump());
+          c.*member = static_cast<T>(std::is_unsigned_v<T> ? v.get<uint64_t>() : x);
+        }
+      },
+      f.member);
+}
+
+}  // namespace
+
+void apply_config_json(const nlohmann::json& j, SlamConfig& config, const std::string& source) {
+  if (!j.is_object()) fail(source, "expected a JSON object of parameters");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const Field* f = find_field(it.key());
+    if (!f) fail(source, "unknown parameter '" + it.key() + "' (known: " + known_names() + ")");
+    set_from_json(*f, it.value(), config, source);
+  }
+}
+
+void apply_config_file(const std::string& path, SlamConfig& config) {
+  std::ifstream in(path);
+  if (!in) fail(path, "cannot open config file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::parse_error& e) {
+    fail(path, std::string("not valid JSON: ") + e.what());
+  }
+  apply_config_json(j, config, path);
+}
+
+void apply_config_assignment(const std::string& assignment, SlamConfig& config) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    fail("--set", "expected key=value, got '" + assignment + "'");
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  nlohmann::json v;
+  try {
+    v = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    fail("--set", "value of '" + key + "' is not a number: '" + text + "'");
+  }
+  nlohmann::json j;
+  j[key] = v;
+  apply_config_json(j, config, "--set");
+}
+
+nlohmann::json config_to_json(const SlamConfig& config) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Field& f : fields())
+    std::visit([&](auto member) { j[f.name] = config.*member; }, f.member);
+  return j;
+}
+
+std::string describe_config_fields() {
+  const SlamConfig defaults;
+  std::ostringstream os;
+  for (const Field& f : fields()) {
+    std::visit([&](auto member) { os << "  " << f.name << " = " << defaults.*member; }, f.member);
+    os << "    # " << f.help << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace rbpf

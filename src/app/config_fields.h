@@ -1,0 +1,30 @@
+// The table of SlamConfig's parameters by name: the one place that maps a
+// config-file key or a `--set key=value` to the member it sets, so a parameter
+// goes from the command line to the filter without being copied on the way.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/slam_config.h"
+
+namespace rbpf {
+
+// Applies a JSON object {"particles": 60, "sigma": 0.05, ...}. Throws
+// std::runtime_error("SOURCE: ...") for an unknown key or a value of the wrong type.
+void apply_config_json(const nlohmann::json& j, SlamConfig& config, const std::string& source);
+
+// Reads a JSON config file and applies it.
+void apply_config_file(const std::string& path, SlamConfig& config);
+
+// Applies "key=value". Throws std::runtime_error naming the key on bad input.
+void apply_config_assignment(const std::string& assignment, SlamConfig& config);
+
+// Every parameter with its current value.
+nlohmann::json config_to_json(const SlamConfig& config);
+
+// "name  default  description" lines, for --help-config.
+std::string describe_config_fields();
+
+}  // namespace rbpf

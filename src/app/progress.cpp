@@ -1,0 +1,34 @@
+#include "app/progress.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace rbpf {
+
+Progress::Progress(std::string label)
+    : label_(std::move(label)),
+      enabled_(isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
+
+Progress::~Progress() { finish(); }
+
+void Progress::update(double fraction, size_t scans, size_t updates) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (drawn_ && now - last_draw_ < std::chrono::milliseconds(200)) return;
+  last_draw_ = now;
+  drawn_ = true;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  std::fprintf(stderr, "\r%s: %zu scans  %5.1f%%  %zu updates  %.1f updates/s   ", label_.c_str(),
+               scans, 100.0 * fraction, updates, elapsed > 0 ? updates / elapsed : 0.0);
+  std::fflush(stderr);
+}
+
+void Progress::finish() {
+  if (enabled_ && drawn_) std::fprintf(stderr, "\n");
+  drawn_ = false;
+}
+
+}  // namespace rbpf

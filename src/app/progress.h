@@ -1,0 +1,24 @@
+// A one-line progress display on a terminal; silent when stderr is not a TTY.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+namespace rbpf {
+
+class Progress {
+ public:
+  explicit Progress(std::string label);
+  ~Progress();
+  // fraction in [0, 1]; redraws at most 5 times a second.
+  void update(double fraction, size_t scans, size_t updates);
+  void finish();
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+}  // namespace rbpf

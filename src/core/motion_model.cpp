@@ -1,0 +1,20 @@
+#include "core/motion_model.h"
+
+#include <cmath>
+
+namespace rbpf {
+
+Pose2 MotionModel::sample(const Pose2& pose, const Pose2& odom_prev, const Pose2& odom_now,
+                          RandomStream& rng) const {
+  const Pose2 d = between(odom_prev, odom_now);
+  const double sxy = 0.3 * noise_.srr;
+  const double ax = std::fabs(d.x), ay = std::fabs(d.y), at = std::fabs(d.theta);
+  Pose2 noisy = d;
+  noisy.x += rng.gaussian(noise_.srr * ax + noise_.str * at + sxy * ay);
+  noisy.y += rng.gaussian(noise_.srr * ay + noise_.str * at + sxy * ax);
+  noisy.theta = normalize_angle(noisy.theta +
+                                rng.gaussian(noise_.stt * at + noise_.srt * std::hypot(d.x, d.y)));
+  return compose(pose, noisy);
+}
+
+}  // namespace rbpf

@@ -1,0 +1,36 @@
+// MotionModel: the odometry motion model p(x_t | x_{t-1}, u_t) that GMapping
+// samples from (Grisetti et al. 2007, Sec. III, the prior of the proposal).
+//
+// u_t is the odometry increment δ = odom_prev⁻¹ ⊕ odom_now (in the robot frame).
+// A sample perturbs δ with zero-mean Gaussian noise whose standard deviations
+// grow with the motion:
+//   σx = srr |δx| + str |δθ| + sxy |δy|
+//   σy = srr |δy| + str |δθ| + sxy |δx|,     sxy = 0.3 srr
+//   σθ = stt |δθ| + srt |δxy|
+// and returns x_{t-1} ⊕ δ̃.
+#pragma once
+
+#include "core/pose.h"
+#include "core/random_stream.h"
+
+namespace rbpf {
+
+struct MotionNoise {
+  double srr = 0.1;
+  double srt = 0.2;
+  double str = 0.1;
+  double stt = 0.2;
+};
+
+class MotionModel {
+ public:
+  explicit MotionModel(const MotionNoise& noise) : noise_(noise) {}
+
+  Pose2 sample(const Pose2& pose, const Pose2& odom_prev, const Pose2& odom_now,
+               RandomStream& rng) const;
+
+ private:
+  MotionNoise noise_;
+};
+
+}  // namespace rbpf

@@ -1,0 +1,127 @@
+// ParticleFilter: the Rao-Blackwellized particle filter of Grisetti,
+// Stachniss and Burgard (2007), as GMapping runs it.
+//
+// For every scan:
+//   1. motion     x_t^(i) ~ p(x_t | x_{t-1}^(i), u_t) for every particle;
+// and when the robot has moved linear_update_m, turned angular_update_rad, or
+// temporal_update_s has passed since the last update:
+//   2. matching   move x_t^(i) to the scan-match mode of p(z_t | m^(i), x_t)
+//                 (the improved proposal's mode, Sec. IV-A);
+//   3. weighting  w^(i) ∝ w^(i) p(z_t | m^(i), x_t^(i)) (Eq. 12), normalised,
+//                 Neff = 1 / Σ w² (Eq. 20);
+//   4. resampling low-variance, only when Neff < resample_threshold N;
+//   5. map update integrate z_t into every m^(i).
+// Steps 1, 2, 5 and the map copies of step 4 run in parallel over particles.
+// Every random draw comes from a RandomStream keyed by (seed, particle, scan),
+// so the result does not depend on the number of threads.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "core/grid_map.h"
+#include "core/laser_scan.h"
+#include "core/map_image.h"
+#include "core/motion_model.h"
+#include "core/scan_matcher.h"
+#include "core/slam_config.h"
+#include "core/trajectory_tree.h"
+
+namespace rbpf {
+
+struct Particle {
+  Pose2 pose;
+  GridMap map;
+  double log_weight = 0.0;              // Σ log p(z|x) since the last resampling
+  double lineage_log_likelihood = 0.0;  // Σ log p(z|x) over the whole path
+  std::shared_ptr<const TrajectoryNode> node;
+
+  explicit Particle(double delta_m) : map(delta_m) {}
+};
+
+// Wall-clock seconds spent in each step, summed over the run.
+struct PhaseTimes {
+  double motion_s = 0.0;
+  double matching_s = 0.0;   // scan matching and the likelihood
+  double weighting_s = 0.0;  // normalisation, Neff, tree nodes
+  double resampling_s = 0.0;
+  double map_update_s = 0.0;
+};
+
+struct FilterStats {
+  size_t scans = 0;        // scans given to process()
+  size_t updates = 0;      // filter updates (the first scan included)
+  size_t resamplings = 0;
+  size_t unmatched = 0;    // particle updates where the score stayed <= minimum_score
+  double last_neff = 0.0;
+  double total_update_s = 0.0;  // time in updates (steps 2-5 and the update's step 1)
+  double max_update_s = 0.0;
+  PhaseTimes phases;
+};
+
+// The memory the filter holds, counted from its data structures.
+struct FilterMemory {
+  size_t unique_tiles = 0;    // map tiles, each counted once however many particles share it
+  size_t tile_bytes = 0;
+  size_t tile_index_bytes = 0;
+  size_t trajectory_nodes = 0;
+  size_t trajectory_bytes = 0;  // nodes and the scans they keep
+  size_t scan_record_bytes = 0;
+  size_t total_bytes() const {
+    return tile_bytes + tile_index_bytes + trajectory_bytes + scan_record_bytes;
+  }
+};
+
+class ParticleFilter {
+ public:
+  // `config` must be valid (SlamConfig::validate() returned no error).
+  explicit ParticleFilter(const SlamConfig& config);
+
+  // Feeds one scan; returns true when it caused a filter update.
+  bool process(const LaserScan& scan);
+
+  const std::vector<Particle>& particles() const { return particles_; }
+  // The particle with the highest lineage likelihood (GMapping's best particle).
+  size_t best_index() const;
+  // The best particle's path, one pose for every scan given so far: its pose
+  // at each update, composed with odometry for the scans in between.
+  std::vector<TimedPose> best_trajectory() const;
+  // The best particle's map, ray-cast from its whole path.
+  MapImage best_map() const;
+
+  const FilterStats& stats() const { return stats_; }
+  FilterMemory memory() const;
+  int threads() const { return threads_; }
+
+ private:
+  struct ScanRecord {
+    double timestamp_s;
+    Pose2 odometry;
+    int update;  // the last update at or before this scan
+  };
+
+  bool update_due(const LaserScan& scan) const;
+  void initialise(const std::shared_ptr<const LaserScan>& scan, const ScanPoints& points);
+  void sample_motion(const LaserScan& scan);
+  void match_and_weigh(const ScanPoints& points);
+  void resample_if_needed(const std::shared_ptr<const LaserScan>& scan);
+  void integrate(const ScanPoints& points);
+
+  SlamConfig config_;
+  int threads_;
+  MotionModel motion_;
+  ScanMatcher matcher_;
+  std::vector<Particle> particles_;
+  std::vector<ScanRecord> scans_;
+  FilterStats stats_;
+
+  bool initialised_ = false;
+  Pose2 last_odometry_;
+  double linear_since_update_m_ = 0.0;
+  double angular_since_update_rad_ = 0.0;
+  double last_update_time_s_ = 0.0;
+  int update_ = 0;
+};
+
+}  // namespace rbpf

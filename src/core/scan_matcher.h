@@ -1,0 +1,74 @@
+// ScanMatcher: the mode search of the improved proposal and the observation
+// likelihood p(z_t | m, x_t) used as the importance weight (Grisetti et al.
+// 2007, Sec. IV; GMapping's ScanMatcher).
+//
+// Beam score (the "endpoint" model). For a hit beam with endpoint e in the
+// world, look at the (2k+1)² cells around e's cell; a cell qualifies when it is
+// occupied and, with free_cell_check, the cell one free-step back along the
+// beam (same kernel offset) is not. GMapping's check reads a cell half a map
+// away (its offset is computed with world2map of a difference vector), so in
+// effect it has none; rbpf-slam offers the check as documented but leaves it
+// off by default: on Intel it raises the error from 0.040 m to 0.055 m
+// (docs/RESULTS.md). With μ the mean endpoint of the nearest qualifying cell,
+//     d² = |e - μ|²,
+//     score(x)  = Σ_beams exp(-d² / sigma)            (beams with a match)
+//     log p(z|x) = Σ_beams -d² / lsigma, or -0.5 / lsigma for a beam with no match.
+//
+// match() climbs the score from the motion-model sample: it tries ±lstep in x
+// and y and ±astep in θ, moves to the best neighbour while the score improves,
+// and halves the steps when it stops improving, `iterations` times. It never
+// fails: "no match" is a score of 0, and the caller keeps the prior pose when
+// the score is not above minimum_score.
+#pragma once
+
+#include "core/grid_map.h"
+#include "core/pose.h"
+#include "core/scan_points.h"
+
+namespace rbpf {
+
+struct ScanMatcherParams {
+  double sigma = 0.05;
+  double lsigma = 0.075;
+  int kernel_size = 1;
+  double lstep_m = 0.05;
+  double astep_rad = 0.05;
+  int iterations = 5;
+  bool free_cell_check = false;
+};
+
+struct ScoreAndLikelihood {
+  double score = 0.0;
+  double log_likelihood = 0.0;
+  int matched_beams = 0;
+};
+
+struct MatchResult {
+  Pose2 pose;          // robot pose of the best score found
+  double score = 0.0;  // its score
+  int evaluations = 0; // poses scored
+};
+
+class ScanMatcher {
+ public:
+  explicit ScanMatcher(const ScanMatcherParams& params) : p_(params) {}
+
+  // score(x) for the robot pose x.
+  double score(const GridMap& map, const Pose2& robot_pose, const ScanPoints& scan) const;
+
+  // score(x) and log p(z | m, x) together, in one pass.
+  ScoreAndLikelihood score_and_likelihood(const GridMap& map, const Pose2& robot_pose,
+                                          const ScanPoints& scan) const;
+
+  // Hill climbing from `initial` (GMapping's ScanMatcher::optimize).
+  MatchResult match(const GridMap& map, const Pose2& initial, const ScanPoints& scan) const;
+
+ private:
+  template <bool kLikelihood>
+  ScoreAndLikelihood evaluate(const GridMap& map, const Pose2& robot_pose,
+                              const ScanPoints& scan) const;
+
+  ScanMatcherParams p_;
+};
+
+}  // namespace rbpf

@@ -1,0 +1,59 @@
+#include "core/scan_points.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rbpf {
+namespace {
+
+enum class BeamClass { Hit, NoReturn, Invalid };
+
+BeamClass classify(float r, double usable_m, const SlamConfig& c) {
+  if (std::isnan(r) || r <= c.min_range_m) return BeamClass::Invalid;  // also -inf
+  if (r >= c.max_range_m || r > usable_m) return BeamClass::NoReturn;  // also +inf
+  return BeamClass::Hit;
+}
+
+double usable_range(const SlamConfig& c) { return std::min(c.usable_range_m, c.max_range_m); }
+
+}  // namespace
+
+ScanPoints make_scan_points(const LaserScan& scan, const SlamConfig& config) {
+  ScanPoints out;
+  out.laser_offset = scan.laser_offset;
+  out.hits.reserve(scan.ranges_m.size());
+  const double usable_m = usable_range(config);
+  const double free_back_m = config.delta_m * std::sqrt(2.0);
+  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const float r = scan.ranges_m[i];
+    switch (classify(r, usable_m, config)) {
+      case BeamClass::Invalid: ++out.invalid; continue;
+      case BeamClass::NoReturn: ++out.no_return; continue;
+      case BeamClass::Hit: break;
+    }
+    const double a = scan.start_angle_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const double c = std::cos(a), s = std::sin(a);
+    const double rf = std::max(0.0, r - free_back_m);
+    out.hits.push_back({r * c, r * s, rf * c, rf * s});
+  }
+  const size_t stride = static_cast<size_t>(config.lskip) + 1;
+  out.matched.reserve(out.hits.size() / stride + 1);
+  for (size_t i = 0; i < out.hits.size(); i += stride) out.matched.push_back(out.hits[i]);
+  return out;
+}
+
+std::vector<Ray> make_rays(const LaserScan& scan, const SlamConfig& config) {
+  std::vector<Ray> rays;
+  rays.reserve(scan.ranges_m.size());
+  const double usable_m = usable_range(config);
+  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const float r = scan.ranges_m[i];
+    const BeamClass k = classify(r, usable_m, config);
+    if (k == BeamClass::Invalid) continue;
+    const double a = scan.start_angle_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    rays.push_back({a, k == BeamClass::Hit ? static_cast<double>(r) : usable_m, k == BeamClass::Hit});
+  }
+  return rays;
+}
+
+}  // namespace rbpf

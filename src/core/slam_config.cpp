@@ -1,0 +1,62 @@
+#include "core/slam_config.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace rbpf {
+namespace {
+
+template <typename T>
+void require(std::vector<std::string>& errors, bool ok, const char* name, const char* rule,
+             T value) {
+  if (ok) return;
+  std::ostringstream os;
+  os << name << " must be " << rule << ", got " << value;
+  errors.push_back(os.str());
+}
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool finite_non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+std::vector<std::string> SlamConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, particles >= 1 && particles <= 100000, "particles", "in [1, 100000]", particles);
+  require(e, threads >= 0 && threads <= 1024, "threads", "in [0, 1024] (0 = all cores)", threads);
+  require(e, finite_positive(max_range_m), "max_range_m", "a positive number", max_range_m);
+  require(e, finite_positive(usable_range_m), "usable_range_m", "a positive number",
+          usable_range_m);
+  require(e, finite_non_negative(min_range_m), "min_range_m", "a non-negative number",
+          min_range_m);
+  require(e, min_range_m < max_range_m, "min_range_m", "below max_range_m", min_range_m);
+  require(e, finite_non_negative(linear_update_m), "linear_update_m", ">= 0", linear_update_m);
+  require(e, finite_non_negative(angular_update_rad), "angular_update_rad", ">= 0",
+          angular_update_rad);
+  require(e, std::isfinite(temporal_update_s), "temporal_update_s", "finite (< 0 disables it)",
+          temporal_update_s);
+  require(e, finite_non_negative(srr), "srr", ">= 0", srr);
+  require(e, finite_non_negative(srt), "srt", ">= 0", srt);
+  require(e, finite_non_negative(str), "str", ">= 0", str);
+  require(e, finite_non_negative(stt), "stt", ">= 0", stt);
+  require(e, finite_positive(sigma), "sigma", "> 0", sigma);
+  require(e, kernel_size >= 0 && kernel_size <= 10, "kernel_size", "in [0, 10]", kernel_size);
+  require(e, finite_positive(lstep_m), "lstep_m", "> 0", lstep_m);
+  require(e, finite_positive(astep_rad), "astep_rad", "> 0", astep_rad);
+  require(e, iterations >= 0 && iterations <= 50, "iterations", "in [0, 50]", iterations);
+  require(e, finite_positive(lsigma), "lsigma", "> 0", lsigma);
+  require(e, finite_positive(ogain), "ogain", "> 0", ogain);
+  require(e, lskip >= 0, "lskip", ">= 0", lskip);
+  require(e, std::isfinite(minimum_score), "minimum_score", "finite", minimum_score);
+  require(e, std::isfinite(resample_threshold) && resample_threshold >= 0.0 &&
+                 resample_threshold <= 1.0,
+          "resample_threshold", "in [0, 1]", resample_threshold);
+  require(e, std::isfinite(delta_m) && delta_m >= 0.005 && delta_m <= 1.0, "delta_m",
+          "in [0.005, 1] m", delta_m);
+  require(e, std::isfinite(occupied_threshold) && occupied_threshold > 0.0 &&
+                 occupied_threshold < 1.0,
+          "occupied_threshold", "in (0, 1)", occupied_threshold);
+  return e;
+}
+
+}  // namespace rbpf

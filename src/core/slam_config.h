@@ -1,0 +1,59 @@
+// SlamConfig: every parameter of the filter, with GMapping's ROS defaults.
+//
+// One struct, defaults in-class. Sources override it in one direction only:
+// defaults <- config file <- board profile <- command line. validate() is
+// called once, before the filter is built; the filter trusts it afterwards.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rbpf {
+
+struct SlamConfig {
+  // --- particles and threads -------------------------------------------------
+  int particles = 30;                  // N
+  int threads = 0;                     // 0: all cores
+  uint64_t seed = 0;                   // run seed; every random draw derives from it
+
+  // --- sensor ------------------------------------------------------------------
+  double max_range_m = 50.0;     // readings >= this are "no return"
+  double usable_range_m = 80.0;  // readings beyond are not matched (maxUrange); clipped to max range
+  double min_range_m = 0.0;      // readings <= this are invalid
+
+  // --- update policy (Section IV of the paper, "processScan") -------------------
+  double linear_update_m = 1.0;
+  double angular_update_rad = 0.5;
+  double temporal_update_s = -1.0;  // < 0: off
+
+  // --- odometry motion model p(x_t | x_{t-1}, u_t) -----------------------------
+  double srr = 0.1;  // translation noise from translation
+  double srt = 0.2;  // rotation noise from translation
+  double str = 0.1;  // translation noise from rotation
+  double stt = 0.2;  // rotation noise from rotation
+
+  // --- scan matcher (the proposal's mode search) ---------------------------------
+  double sigma = 0.05;          // endpoint match: score += exp(-d^2 / sigma)
+  int kernel_size = 1;          // search window around each endpoint, in cells
+  double lstep_m = 0.05;        // initial linear step of the hill climber
+  double astep_rad = 0.05;      // initial angular step
+  int iterations = 5;           // step halvings
+  double lsigma = 0.075;        // beam likelihood: log p(z|x) += -d^2 / lsigma
+  double ogain = 3.0;           // likelihood smoothing: w = exp(l / (ogain * N))
+  int lskip = 0;                // use every (lskip+1)-th beam
+  double minimum_score = 0.0;   // below: keep the odometry pose
+  bool free_cell_check = false; // match only cells with free space in front (see ScanMatcher)
+
+  // --- resampling ------------------------------------------------------------------
+  double resample_threshold = 0.5;  // resample when Neff < threshold * N
+
+  // --- map --------------------------------------------------------------------------
+  double delta_m = 0.05;            // cell size
+  double occupied_threshold = 0.25; // output map: hits/visits above is occupied
+
+  // Returns one message per bad value ("particles must be >= 1, got 0"); empty if valid.
+  std::vector<std::string> validate() const;
+};
+
+}  // namespace rbpf

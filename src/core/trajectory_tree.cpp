@@ -1,0 +1,25 @@
+#include "core/trajectory_tree.h"
+
+#include <algorithm>
+
+namespace rbpf {
+
+TrajectoryNode::~TrajectoryNode() {
+  // Unlink ancestors we are the last owner of one by one, instead of letting
+  // each destructor recurse into its parent's.
+  std::shared_ptr<const TrajectoryNode> p = std::move(parent);
+  while (p && p.use_count() == 1) {
+    std::shared_ptr<const TrajectoryNode> next =
+        std::move(const_cast<TrajectoryNode&>(*p).parent);
+    p = std::move(next);
+  }
+}
+
+std::vector<const TrajectoryNode*> lineage(const TrajectoryNode* leaf) {
+  std::vector<const TrajectoryNode*> path;
+  for (const TrajectoryNode* n = leaf; n; n = n->parent.get()) path.push_back(n);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace rbpf

@@ -1,0 +1,83 @@
+// CARMEN line formatting with snprintf (needs the "C" numeric locale, the
+// default unless the program calls setlocale), numbers as in the benchmark logs.
+#include "io/carmen_writer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "io/file_output.h"
+
+namespace rbpf {
+
+namespace {
+
+// Poses and times must be finite: the parser rejects anything else.
+void append_finite(std::string& out, double v, const char* what) {
+  if (!std::isfinite(v)) throw std::invalid_argument(std::string("CARMEN writer: ") + what + " is not finite");
+  out += ' ';
+  io_detail::append_format(out, "%.6f", v);
+}
+
+void append_pose(std::string& out, const Pose2& p, const char* what) {
+  append_finite(out, p.x, what);
+  append_finite(out, p.y, what);
+  append_finite(out, p.theta, what);
+}
+
+void check_host(const std::string& host) {
+  if (host.empty()) throw std::invalid_argument("CARMEN writer: empty host name");
+  for (char c : host)
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f')
+      throw std::invalid_argument("CARMEN writer: host name '" + host + "' contains white space");
+}
+
+void append_times(std::string& out, double timestamp_s, const std::string& host) {
+  append_finite(out, timestamp_s, "timestamp");
+  out += ' ';
+  out += host;
+  append_finite(out, timestamp_s, "timestamp");  // logger_timestamp: same as ipc
+}
+
+}  // namespace
+
+std::string format_flaser_line(const LaserScan& scan, const std::string& host) {
+  const size_t n = scan.ranges_m.size();
+  if (n == 0) throw std::invalid_argument("format_flaser_line: scan has no ranges");
+  // The parser's 180-degree convention; anything else would be read back wrong.
+  const double expected_inc = (n % 2 == 1 && n > 1) ? kPi / static_cast<double>(n - 1) : kPi / static_cast<double>(n);
+  constexpr double kTolRad = 1e-9;
+  if (!(std::fabs(scan.start_angle_rad + kPi / 2.0) <= kTolRad) ||
+      !(std::fabs(scan.angle_increment_rad - expected_inc) <= kTolRad))
+    throw std::invalid_argument("format_flaser_line: FLASER needs a 180 degree scan from -90 degrees, got start " +
+                                std::to_string(scan.start_angle_rad) + " rad, increment " +
+                                std::to_string(scan.angle_increment_rad) + " rad for " + std::to_string(n) +
+                                " beams");
+  check_host(host);
+
+  std::string out;
+  out.reserve(32 + n * 6);
+  out += "FLASER ";
+  out += std::to_string(n);
+  for (float r : scan.ranges_m) {
+    out += ' ';
+    io_detail::append_format(out, "%.2f", static_cast<double>(r));
+  }
+  append_pose(out, compose(scan.odometry, scan.laser_offset), "laser pose");
+  append_pose(out, scan.odometry, "odometry");
+  append_times(out, scan.timestamp_s, host);
+  return out;
+}
+
+std::string format_odom_line(const OdometryRecord& odom, const std::string& host) {
+  check_host(host);
+  std::string out = "ODOM";
+  append_pose(out, odom.pose, "odometry");
+  append_finite(out, odom.tv_mps, "tv");
+  append_finite(out, odom.rv_radps, "rv");
+  append_finite(out, 0.0, "accel");  // not modelled; written as 0 like the benchmark logs
+  append_times(out, odom.timestamp_s, host);
+  return out;
+}
+
+}  // namespace rbpf

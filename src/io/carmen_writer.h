@@ -1,0 +1,20 @@
+// Formatting of CARMEN log lines, the inverse of carmen_parser.h.
+// Ranges with 2 decimals, poses and times with 6, as in the benchmark logs.
+#pragma once
+
+#include <string>
+
+#include "core/laser_scan.h"
+#include "io/carmen_parser.h"
+
+namespace rbpf {
+
+// "FLASER n r1..rn x y theta odom_x odom_y odom_theta ts host ts"; the laser
+// pose triple is odometry ⊕ laser_offset. The scan must span 180 degrees
+// (FLASER has no field of view).
+std::string format_flaser_line(const LaserScan& scan, const std::string& host = "sim");
+
+// "ODOM x y theta tv rv accel ts host ts"
+std::string format_odom_line(const OdometryRecord& odom, const std::string& host = "sim");
+
+}  // namespace rbpf

@@ -1,0 +1,210 @@
+// The built-in simulator (see simulator.h): a unicycle robot follows the
+// world's route, a 180-degree laser ray-casts the walls, odometry integrates
+// noisy increments of the true motion.
+//
+// Noise model. The odometry is a random walk: every internal step's true
+// increment d = between(true_k, true_k+1) gets zero-mean Gaussian noise whose
+// *variance* is proportional to the step (|d_trans| in m, |d_rot| in rad),
+//   std(x), std(y) = odom_trans_noise * sqrt(|d_trans|)
+//   std(theta)     = sqrt(odom_rot_per_trans^2 * |d_trans| + odom_rot_noise^2 * |d_rot|),
+// so the accumulated error does not depend on the 50 Hz integration rate or
+// on scan_rate_hz: after driving 1 m (turning 1 rad) the error std is exactly
+// the option value, after L metres sqrt(L) times that. At the defaults the
+// heading error after the ~139 m of a 300 s office run is ~0.24 rad (1 sigma);
+// on the closed loop the position drift peaks at ~2-5 m (seeds 1-12), a few
+// % of the 60 m lap, and ends at 0.5-3.5 m.
+//
+// Randomness comes from sim/rng.h (xoshiro256**, Box-Muller), so the files
+// are identical for identical options on every run.
+#include "sim/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "core/laser_scan.h"
+#include "core/pose.h"
+#include "io/carmen_writer.h"
+#include "io/relations.h"
+#include "io/trajectory_io.h"
+#include "sim/rng.h"
+#include "sim/robot.h"
+#include "sim/world.h"
+
+namespace rbpf {
+namespace {
+
+using sim_detail::RouteFollower;
+using sim_detail::Rng;
+
+constexpr double kStartTime = 1000.0;   // s, timestamp of the first scan
+constexpr double kInternalHz = 50.0;    // nominal integration rate
+// Relations: local pairs and loop-closure pairs (see make_relations).
+constexpr int kRelationStride = 5;      // scans
+constexpr double kRelationMinTrans = 1.0;  // m
+constexpr double kRelationMinRot = 0.5;    // rad
+constexpr int kLoopStride = 10;            // scans
+constexpr double kLoopMinPath = 20.0;      // m driven between the two visits
+constexpr double kLoopMaxDist = 1.0;       // m between the two poses
+constexpr double kLoopMaxRot = 0.5;        // rad
+
+void require(bool ok, const char* option, const std::string& what, double value) {
+  if (ok) return;
+  std::ostringstream msg;
+  msg << "simulator option " << option << " " << what << " (got " << value << ")";
+  throw std::invalid_argument(msg.str());
+}
+
+void validate(const SimulatorOptions& o) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  require(positive(o.duration_s), "duration_s", "must be a positive number", o.duration_s);
+  require(positive(o.scan_rate_hz), "scan_rate_hz", "must be a positive number", o.scan_rate_hz);
+  require(o.duration_s * o.scan_rate_hz <= 1e7, "duration_s * scan_rate_hz",
+          "must be at most 1e7 scans", o.duration_s * o.scan_rate_hz);
+  require(o.beams >= 2, "beams", "must be at least 2", o.beams);
+  require(positive(o.sensor_range_m), "sensor_range_m", "must be a positive number",
+          o.sensor_range_m);
+  require(positive(o.no_return_m), "no_return_m", "must be a positive number", o.no_return_m);
+  require(non_negative(o.range_noise_m), "range_noise_m", "must be >= 0", o.range_noise_m);
+  require(positive(o.speed_mps), "speed_mps", "must be a positive number", o.speed_mps);
+  require(non_negative(o.odom_trans_noise), "odom_trans_noise", "must be >= 0",
+          o.odom_trans_noise);
+  require(non_negative(o.odom_rot_per_trans), "odom_rot_per_trans", "must be >= 0",
+          o.odom_rot_per_trans);
+  require(non_negative(o.odom_rot_noise), "odom_rot_noise", "must be >= 0", o.odom_rot_noise);
+}
+
+// The true increment `d` with odometry noise (see the model at the top).
+Pose2 noisy_increment(const Pose2& d, const SimulatorOptions& o, Rng& rng) {
+  const double trans = std::hypot(d.x, d.y), rot = std::abs(d.theta);
+  const double sd_t = o.odom_trans_noise * std::sqrt(trans);
+  const double var_r = o.odom_rot_per_trans * o.odom_rot_per_trans * trans +
+                       o.odom_rot_noise * o.odom_rot_noise * rot;
+  const double ex = sd_t * rng.gaussian();
+  const double ey = sd_t * rng.gaussian();
+  const double et = std::sqrt(var_r) * rng.gaussian();
+  return {d.x + ex, d.y + ey, normalize_angle(d.theta + et)};
+}
+
+LaserScan make_scan(const World& world, const Pose2& truth, const Pose2& odom, double t,
+                    const SimulatorOptions& o, Rng& rng) {
+  LaserScan scan;
+  scan.timestamp_s = t;
+  scan.odometry = odom;
+  scan.start_angle_rad = -0.5 * kPi;
+  // The CARMEN FLASER convention (see carmen_parser.h).
+  scan.angle_increment_rad = o.beams % 2 == 0 ? kPi / o.beams : kPi / (o.beams - 1);
+  scan.ranges_m.resize(static_cast<size_t>(o.beams));
+  for (int i = 0; i < o.beams; ++i) {
+    const double a = truth.theta + scan.start_angle_rad + i * scan.angle_increment_rad;
+    const double d = world.cast_ray({truth.x, truth.y}, a, o.sensor_range_m);
+    const double noise = o.range_noise_m * rng.gaussian();
+    const double r = std::isinf(d) ? o.no_return_m : std::max(0.0, d + noise);
+    scan.ranges_m[static_cast<size_t>(i)] = static_cast<float>(r);
+  }
+  return scan;
+}
+
+// Local pairs: from every kRelationStride-th scan to the first later scan
+// at least kRelationMinTrans away or kRelationMinRot turned. Loop pairs: from
+// every kLoopStride-th scan to the closest scan reached after driving at
+// least kLoopMinPath further, if that one is close in position and heading.
+std::vector<Relation> make_relations(const std::vector<TimedPose>& gt,
+                                     const std::vector<double>& path) {
+  std::vector<Relation> rels;
+  auto add = [&](size_t i, size_t j) {
+    rels.push_back({gt[i].timestamp_s, gt[j].timestamp_s, between(gt[i].pose, gt[j].pose)});
+  };
+  for (size_t i = 0; i < gt.size(); i += kRelationStride) {
+    for (size_t j = i + 1; j < gt.size(); ++j) {
+      const Pose2 d = between(gt[i].pose, gt[j].pose);
+      if (std::hypot(d.x, d.y) >= kRelationMinTrans || std::abs(d.theta) >= kRelationMinRot) {
+        add(i, j);
+        break;
+      }
+    }
+  }
+  for (size_t i = 0; i < gt.size(); i += kLoopStride) {
+    size_t best = 0;
+    double best_dist = std::numeric_limits<double>::infinity();
+    for (size_t j = i + 1; j < gt.size(); ++j) {
+      if (path[j] - path[i] < kLoopMinPath) continue;
+      const Pose2 d = between(gt[i].pose, gt[j].pose);
+      const double dist = std::hypot(d.x, d.y);
+      if (dist < best_dist && std::abs(d.theta) <= kLoopMaxRot) {
+        best_dist = dist;
+        best = j;
+      }
+    }
+    if (best_dist <= kLoopMaxDist) add(i, best);
+  }
+  std::sort(rels.begin(), rels.end(), [](const Relation& a, const Relation& b) {
+    return std::tie(a.t1_s, a.t2_s) < std::tie(b.t1_s, b.t2_s);
+  });
+  return rels;
+}
+
+}  // namespace
+
+SimulationSummary simulate(const SimulatorOptions& options, const std::string& log_path,
+                           const std::string& ground_truth_path,
+                           const std::string& relations_path) {
+  validate(options);
+  const World world = make_world(options.world);
+
+  std::ofstream log(log_path);
+  if (!log) throw std::runtime_error("simulate: cannot write log '" + log_path + "'");
+  log << "# rbpf-slam simulator: world " << world.name() << ", seed " << options.seed
+      << ", " << options.beams << " beams, " << options.scan_rate_hz << " Hz\n";
+
+  // Scans at t = k / rate for k = 0 .. floor(duration * rate), integrated in
+  // an integer number of internal steps per scan interval (about 50 Hz).
+  const size_t scans = static_cast<size_t>(std::floor(options.duration_s * options.scan_rate_hz +
+                                                      1e-9)) + 1;
+  const int steps = std::max(1, static_cast<int>(std::lround(kInternalHz / options.scan_rate_hz)));
+  const double dt = 1.0 / (options.scan_rate_hz * steps);
+
+  Rng odom_rng(options.seed, 1), laser_rng(options.seed, 2);
+  RouteFollower robot(world.route(), options.speed_mps);
+  Pose2 odom = robot.pose();
+  double path_length = 0.0;
+  std::vector<TimedPose> gt;
+  std::vector<double> path;  // path length at each scan, m
+  gt.reserve(scans);
+  path.reserve(scans);
+  for (size_t k = 0; k < scans; ++k) {
+    const double t = kStartTime + static_cast<double>(k) / options.scan_rate_hz;
+    gt.push_back({t, robot.pose()});
+    path.push_back(path_length);
+    log << format_flaser_line(make_scan(world, robot.pose(), odom, t, options, laser_rng))
+        << '\n';
+    if (k + 1 == scans) break;
+    for (int s = 0; s < steps; ++s) {
+      const Pose2 before = robot.pose();
+      robot.step(dt);
+      const Pose2 d = between(before, robot.pose());
+      path_length += std::hypot(d.x, d.y);
+      odom = compose(odom, noisy_increment(d, options, odom_rng));
+    }
+  }
+  log.close();
+  if (!log) throw std::runtime_error("simulate: failed writing log '" + log_path + "'");
+
+  const std::vector<Relation> rels = make_relations(gt, path);
+  write_trajectory(ground_truth_path, gt);
+  write_relations(relations_path, rels);
+
+  SimulationSummary summary;
+  summary.scans = scans;
+  summary.relations = rels.size();
+  summary.duration_s = static_cast<double>(scans - 1) / options.scan_rate_hz;
+  summary.path_length_m = path_length;
+  return summary;
+}
+
+}  // namespace rbpf

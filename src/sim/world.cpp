@@ -1,0 +1,225 @@
+// Floor plans of the simulator and exact ray casting against their walls.
+#include "sim/world.h"
+
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace rbpf {
+
+World::World(std::string name, std::vector<Segment> walls, std::vector<Point2> route)
+    : name_(std::move(name)), walls_(std::move(walls)), route_(std::move(route)) {
+  if (route_.size() < 2) throw std::invalid_argument("World: a route needs at least 2 waypoints");
+}
+
+double World::cast_ray(Point2 origin, double angle, double max_range) const {
+  const double dx = std::cos(angle), dy = std::sin(angle);
+  double best = std::numeric_limits<double>::infinity();
+  for (const Segment& s : walls_) {
+    // Solve origin + t*d = a + u*e with e = b - a, by 2D cross products.
+    const double ex = s.b.x - s.a.x, ey = s.b.y - s.a.y;
+    const double denom = dx * ey - dy * ex;  // cross(d, e)
+    if (std::abs(denom) < 1e-12) continue;   // parallel or collinear: no hit
+    const double wx = s.a.x - origin.x, wy = s.a.y - origin.y;
+    const double t = (wx * ey - wy * ex) / denom;  // cross(w, e) / cross(d, e)
+    const double u = (wx * dy - wy * dx) / denom;  // cross(w, d) / cross(d, e)
+    if (t >= 0.0 && u >= 0.0 && u <= 1.0 && t <= max_range && t < best) best = t;
+  }
+  return best;
+}
+
+namespace {
+
+// Collects wall segments; walls are axis-aligned with optional door gaps.
+class PlanBuilder {
+ public:
+  explicit PlanBuilder(double door_width) : door_(door_width) {}
+
+  void segment(double x0, double y0, double x1, double y1) {
+    walls_.push_back({{x0, y0}, {x1, y1}});
+  }
+
+  // Horizontal wall at height y from x0 to x1 (x0 < x1), with a gap of the
+  // door width centred on each x in `doors` (ascending).
+  void hwall(double y, double x0, double x1, std::initializer_list<double> doors = {}) {
+    double from = x0;
+    for (double c : doors) {
+      segment(from, y, c - door_ / 2, y);
+      from = c + door_ / 2;
+    }
+    segment(from, y, x1, y);
+  }
+
+  // Vertical wall at x from y0 to y1 (y0 < y1), doors centred on each y.
+  void vwall(double x, double y0, double y1, std::initializer_list<double> doors = {}) {
+    double from = y0;
+    for (double c : doors) {
+      segment(x, from, x, c - door_ / 2);
+      from = c + door_ / 2;
+    }
+    segment(x, from, x, y1);
+  }
+
+  // Axis-aligned box [x0, x1] x [y0, y1]: furniture, pillars.
+  void box(double x0, double y0, double x1, double y1) {
+    segment(x0, y0, x1, y0);
+    segment(x1, y0, x1, y1);
+    segment(x1, y1, x0, y1);
+    segment(x0, y1, x0, y0);
+  }
+
+  // Square pillar of side 0.4 m centred on (x, y), e.g. where walls meet.
+  void column(double x, double y) { box(x - 0.2, y - 0.2, x + 0.2, y + 0.2); }
+
+  std::vector<Segment> take() { return std::move(walls_); }
+
+ private:
+  double door_;
+  std::vector<Segment> walls_;
+};
+
+// "office": a 30 m x 20 m floor. A 2.5 m wide corridor loop (centre line a
+// 17.5 m x 7.5 m rectangle, x 6.25..23.75, y 6.25..13.75) runs between a
+// ring of outer rooms (5 m deep) and a central 15 m x 5 m block of four
+// rooms. Every room has a 1.2 m door; pillars stand where walls meet, a few
+// cabinets line the corridor, and furniture fills the rooms, so there is
+// structure every few metres. Door spacing differs per side to avoid
+// symmetric (aliased) places. The route drives the loop counter-clockwise
+// and makes a small tour of the south room at x 11..17 on every lap.
+World make_office() {
+  PlanBuilder p(1.2);
+  // Building shell.
+  p.hwall(0, 0, 30);
+  p.hwall(20, 0, 30);
+  p.vwall(0, 0, 20);
+  p.vwall(30, 0, 20);
+  // Corridor, outer side (doors into the outer rooms).
+  p.hwall(5, 5, 25, {8, 14, 19, 23});
+  p.hwall(15, 5, 25, {7.5, 12, 17, 22.5});
+  p.vwall(5, 5, 15, {8, 13});
+  p.vwall(25, 5, 15, {7, 12.5});
+  // Partitions between outer rooms; corner rooms open into their neighbours.
+  for (double x : {5.0, 11.0, 17.0, 21.0, 25.0}) p.vwall(x, 0, 5);
+  for (double x : {5.0, 10.0, 14.0, 20.0, 25.0}) p.vwall(x, 15, 20);
+  p.hwall(5, 0, 5, {2.5});
+  p.hwall(11, 0, 5);
+  p.hwall(15, 0, 5, {2.5});
+  p.hwall(5, 25, 30, {27.5});
+  p.hwall(9, 25, 30);
+  p.hwall(15, 25, 30, {27.5});
+  // Central block [7.5, 22.5] x [7.5, 12.5]: rooms A | B | C (south) / D (north).
+  p.hwall(7.5, 7.5, 22.5, {10, 20});
+  p.hwall(12.5, 7.5, 22.5, {9, 15, 19.5});
+  p.vwall(7.5, 7.5, 12.5, {10});
+  p.vwall(22.5, 7.5, 12.5, {11.25});
+  p.vwall(12.5, 7.5, 12.5);
+  p.vwall(17, 7.5, 12.5);
+  p.hwall(10, 17, 22.5);
+  // Pillars at wall junctions and corners along the corridor.
+  for (auto [x, y] : std::initializer_list<std::pair<double, double>>{
+           {11, 5}, {17, 5}, {21, 5}, {10, 15}, {14, 15}, {20, 15}, {5, 11}, {25, 9},
+           {5, 5}, {25, 5}, {5, 15}, {25, 15}, {7.5, 7.5}, {22.5, 7.5}, {7.5, 12.5},
+           {22.5, 12.5}, {12.5, 7.5}, {17, 7.5}, {12.5, 12.5}, {17, 12.5}, {22.5, 10}})
+    p.column(x, y);
+  // Corridor furniture (>= 0.75 m clear of the route's centre line).
+  p.box(14.4, 14.6, 16.0, 15.0);  // bench, north corridor
+  p.box(24.6, 9.8, 25.0, 11.2);   // cabinet, east corridor
+  p.box(15.5, 7.0, 16.1, 7.5);    // plant, south corridor
+  p.box(5.0, 9.5, 5.5, 10.0);     // water cooler, west corridor
+  // Room furniture, south rooms (west to east).
+  p.box(0.5, 0.5, 2.0, 1.3);
+  p.box(3.5, 3.0, 4.5, 4.5);
+  p.box(6.0, 1.0, 8.0, 1.8);
+  p.box(8.8, 0.4, 10.6, 1.2);
+  p.box(5.2, 2.5, 5.6, 4.5);
+  p.box(11.2, 0.4, 12.0, 2.2);    // toured room: kept clear of the route
+  p.box(15.9, 0.2, 16.8, 0.9);
+  p.box(13.6, 0.2, 14.6, 0.7);
+  p.box(15.8, 3.4, 16.4, 4.0);
+  p.box(18.0, 2.0, 20.0, 3.0);
+  p.box(21.3, 0.3, 22.0, 3.0);
+  p.box(23.5, 3.5, 24.7, 4.7);
+  p.box(26.0, 0.3, 29.0, 0.9);
+  // East, north and west rooms.
+  p.box(28.0, 5.3, 29.7, 6.5);
+  p.box(27.0, 10.0, 28.0, 14.0);
+  p.box(29.3, 9.5, 29.8, 11.0);
+  p.box(26.0, 18.5, 27.0, 19.7);
+  p.box(28.5, 16.0, 29.7, 17.0);
+  p.box(6.0, 18.0, 7.5, 19.5);
+  p.box(8.5, 16.2, 9.7, 17.0);
+  p.box(10.3, 16.5, 11.0, 19.5);
+  p.box(15.0, 17.5, 17.0, 18.5);
+  p.box(18.5, 19.2, 19.7, 19.8);
+  p.box(21.0, 16.0, 23.0, 16.8);
+  p.box(23.8, 18.0, 24.7, 19.7);
+  p.box(1.0, 17.0, 2.0, 19.0);
+  p.box(0.3, 6.0, 1.0, 9.0);
+  p.box(3.0, 9.5, 4.0, 10.5);
+  p.box(1.5, 13.5, 3.0, 14.5);
+  // Central rooms.
+  p.box(9.0, 9.5, 11.0, 10.5);
+  p.box(13.0, 8.0, 13.6, 12.0);
+  p.box(15.5, 8.0, 16.5, 9.0);
+  p.box(19.0, 8.3, 21.5, 9.2);
+  p.box(17.5, 10.5, 18.5, 11.5);
+  p.box(21.0, 11.8, 22.0, 12.2);
+
+  std::vector<Point2> route = {
+      {8.0, 6.25},                               // start, heading east
+      {14.0, 6.25}, {14.0, 4.0},                 // into the south room ...
+      {15.0, 2.8},  {13.0, 2.8}, {14.0, 4.0},    // ... around a triangle ...
+      {14.0, 6.25},                              // ... and back out
+      {23.75, 6.25}, {23.75, 13.75}, {6.25, 13.75}, {6.25, 6.25}};
+  return World("office", p.take(), std::move(route));
+}
+
+// "corridor-loop": an 18 m x 10 m rectangular corridor (2 m wide) around a
+// solid 14 m x 6 m block, with alcoves in the outer wall and pillars on the
+// block, at irregular spacing. No rooms; the route is the plain loop.
+World make_corridor_loop() {
+  PlanBuilder p(1.5);  // "doors" here are the mouths of 0.5 m deep alcoves
+  p.hwall(0, 0, 18, {4.5, 11.0});
+  p.hwall(10, 0, 18, {7.0, 14.5});
+  p.vwall(0, 0, 10, {6.0});
+  p.vwall(18, 0, 10, {3.5});
+  auto alcove_h = [&p](double cx, double y, double depth) {
+    p.segment(cx - 0.75, y, cx - 0.75, y + depth);
+    p.segment(cx - 0.75, y + depth, cx + 0.75, y + depth);
+    p.segment(cx + 0.75, y + depth, cx + 0.75, y);
+  };
+  auto alcove_v = [&p](double x, double cy, double depth) {
+    p.segment(x, cy - 0.75, x + depth, cy - 0.75);
+    p.segment(x + depth, cy - 0.75, x + depth, cy + 0.75);
+    p.segment(x + depth, cy + 0.75, x, cy + 0.75);
+  };
+  alcove_h(4.5, 0, -0.5);
+  alcove_h(11.0, 0, -0.5);
+  alcove_h(7.0, 10, 0.5);
+  alcove_h(14.5, 10, 0.5);
+  alcove_v(0, 6.0, -0.5);
+  alcove_v(18, 3.5, 0.5);
+  p.box(2, 2, 16, 8);  // the central block
+  for (auto [x, y] : std::initializer_list<std::pair<double, double>>{
+           {5.0, 2.0}, {9.5, 2.0}, {13.0, 2.0}, {4.0, 8.0}, {10.5, 8.0}, {16.0, 5.5}, {2.0, 4.0}})
+    p.column(x, y);
+  p.box(8.5, 9.6, 10.0, 10.0);  // bench on the north wall
+  std::vector<Point2> route = {{4.0, 1.0}, {17.0, 1.0}, {17.0, 9.0}, {1.0, 9.0}, {1.0, 1.0}};
+  return World("corridor-loop", p.take(), std::move(route));
+}
+
+}  // namespace
+
+std::vector<std::string> world_names() { return {"office", "corridor-loop"}; }
+
+World make_world(const std::string& name) {
+  if (name == "office") return make_office();
+  if (name == "corridor-loop") return make_corridor_loop();
+  std::string known;
+  for (const std::string& n : world_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("world: unknown world '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace rbpf
