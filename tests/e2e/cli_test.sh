@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The rbpf-slam command line: the README demo's steps, outputs, and clear
+# errors for bad input. Usage: cli_test.sh PATH/TO/rbpf-slam
+set -u
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passes=0
+failures=0
+check() {  # check "description" command...
+  local what=$1; shift
+  if "$@"; then echo "ok: $what"; passes=$((passes + 1));
+  else echo "FAIL: $what"; failures=$((failures + 1)); fi
+}
+contains() { grep -q -- "$2" "$1"; }
+
+# simulate -> map -> eval, as in the README demo (a short run)
+"$bin" simulate --out "$tmp/sim/office.clf" --duration 60 > "$tmp/sim.out" 2>&1
+check "simulate writes log, ground truth, relations" \
+  test -s "$tmp/sim/office.clf" -a -s "$tmp/sim/office.gt.txt" -a -s "$tmp/sim/office.relations"
+"$bin" map "$tmp/sim/office.clf" --out "$tmp/out" --particles 8 --threads 2 --seed 3 > "$tmp/map.out" 2>&1
+check "map exits 0" test $? -eq 0
+for f in map.pgm map.yaml map.png trajectory.txt summary.json; do
+  check "map writes $f" test -s "$tmp/out/$f"
+done
+scans=$(grep -c '^FLASER' "$tmp/sim/office.clf")
+check "trajectory has one line per scan ($scans)" test "$(wc -l < "$tmp/out/trajectory.txt")" -eq "$scans"
+check "summary counts the scans" contains "$tmp/out/summary.json" "\"read\": $scans"
+check "summary has peak RSS" contains "$tmp/out/summary.json" '"peak_rss_bytes"'
+check "yaml names the pgm" contains "$tmp/out/map.yaml" 'image: map.pgm'
+"$bin" eval --relations "$tmp/sim/office.relations" "$tmp/out/trajectory.txt" > "$tmp/eval.out" 2>&1
+check "eval exits 0" test $? -eq 0
+check "eval prints the translational error" contains "$tmp/eval.out" 'translational error'
+
+# Same seed, same output; thread count does not matter.
+"$bin" map "$tmp/sim/office.clf" --out "$tmp/out1" --particles 8 --threads 1 --seed 3 --quiet
+check "1 and 2 threads give the same trajectory" cmp -s "$tmp/out/trajectory.txt" "$tmp/out1/trajectory.txt"
+check "1 and 2 threads give the same map" cmp -s "$tmp/out/map.pgm" "$tmp/out1/map.pgm"
+
+# Bad input: clear messages, no crash.
+"$bin" map "$tmp/missing.clf" --out "$tmp/x" > "$tmp/e1" 2>&1
+check "missing log fails" test $? -eq 1
+check "missing log is named" contains "$tmp/e1" 'missing.clf'
+"$bin" map "$tmp/sim/office.clf" --out "$tmp/x" --set bogus=1 > "$tmp/e2" 2>&1
+check "unknown parameter fails, named" contains "$tmp/e2" "unknown parameter 'bogus'"
+"$bin" map "$tmp/sim/office.clf" --out "$tmp/x" --particles 0 > "$tmp/e3" 2>&1
+check "invalid particle count is explained" contains "$tmp/e3" 'particles must be'
+{ head -n 20 "$tmp/sim/office.clf"; echo "FLASER 180 1.0 2.0"; tail -n +21 "$tmp/sim/office.clf"; } > "$tmp/bad.clf"
+"$bin" map "$tmp/bad.clf" --out "$tmp/bad" --particles 4 --quiet > "$tmp/e4" 2>&1
+check "malformed line is skipped by default" test $? -eq 0
+check "malformed line is reported with its number" contains "$tmp/e4" 'bad.clf:21:'
+check "skipped line is counted" contains "$tmp/bad/summary.json" '"skipped_lines": 1'
+"$bin" map "$tmp/bad.clf" --out "$tmp/bad2" --particles 4 --strict > "$tmp/e5" 2>&1
+check "--strict stops at the malformed line" test $? -ne 0
+check "--strict names the line" contains "$tmp/e5" 'bad.clf:21:'
+gzip -c "$tmp/sim/office.clf" > "$tmp/full.clf.gz"
+head -c $(( $(stat -c %s "$tmp/full.clf.gz") / 2 )) "$tmp/full.clf.gz" > "$tmp/trunc.clf.gz"
+"$bin" map "$tmp/trunc.clf.gz" --out "$tmp/trunc" --particles 4 --quiet > "$tmp/e6" 2>&1
+check "truncated .gz still maps what was read" test -s "$tmp/trunc/map.pgm"
+check "truncated .gz is reported" contains "$tmp/e6" 'truncated'
+
+echo "cli checks: $passes passed, $failures failed"
+exit $((failures > 0))
