@@ -23,6 +23,9 @@ if(RBPF_OPENMP)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(NOT RBPF_OPENMP)
+  add_compile_options(-Wno-unknown-pragmas)  # the serial build ignores `omp` pragmas
+endif()
 
 # Header-only vocabulary shared by every layer: poses, scans, map images.
 add_library(rbpf_types INTERFACE)

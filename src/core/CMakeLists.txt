@@ -5,6 +5,7 @@ add_library(rbpf_core STATIC
   grid_map.cpp
   scan_points.cpp
   scan_matcher.cpp
+  proposal.cpp
   resampler.cpp
   trajectory_tree.cpp
   occupancy_grid.cpp

@@ -1,12 +1,14 @@
 #include "core/grid_map.h"
 
 #include <algorithm>
+#include <atomic>
 
 namespace rbpf {
 
 const MapCell GridMap::kEmptyCell{};
 
-GridMap::GridMap(double delta_m) : delta_m_(delta_m), inv_delta_(1.0 / delta_m) {}
+GridMap::GridMap(double delta_m, MemoryCounter* counter)
+    : delta_m_(delta_m), inv_delta_(1.0 / delta_m), counter_(counter) {}
 
 void GridMap::add_endpoint(double x, double y) {
   const int ix = world_to_cell(x), iy = world_to_cell(y);
@@ -26,9 +28,11 @@ GridMap::Tile& GridMap::writable_tile(int ix, int iy) {
   std::shared_ptr<Tile>& slot =
       tiles_[static_cast<size_t>(ty - tile_y0_) * tiles_w_ + (tx - tile_x0_)];
   if (!slot)
-    slot = std::make_shared<Tile>();
+    slot = allocate_counted<Tile>(counter_);
   else if (slot.use_count() > 1)  // shared with another particle: copy on write
-    slot = std::make_shared<Tile>(*slot);
+    slot = allocate_counted<Tile>(counter_, *slot);
+  else  // sole owner: order our writes after any other owner's last reads
+    std::atomic_thread_fence(std::memory_order_acquire);
   return *slot;
 }
 

@@ -23,6 +23,8 @@
 #include <memory>
 #include <vector>
 
+#include "core/memory_counter.h"
+
 namespace rbpf {
 
 struct MapCell {
@@ -39,7 +41,8 @@ class GridMap {
     MapCell cells[kTileSize * kTileSize];
   };
 
-  explicit GridMap(double delta_m);
+  // Tiles are counted in `counter` when given (it must outlive every copy).
+  explicit GridMap(double delta_m, MemoryCounter* counter = nullptr);
 
   double delta_m() const { return delta_m_; }
   int world_to_cell(double w) const { return static_cast<int>(std::floor(w * inv_delta_ + 0.5)); }
@@ -78,6 +81,7 @@ class GridMap {
   static const MapCell kEmptyCell;
   double delta_m_;
   double inv_delta_;
+  MemoryCounter* counter_;
   int tile_x0_ = 0, tile_y0_ = 0;  // tile coordinates of tiles_[0]
   int tiles_w_ = 0, tiles_h_ = 0;
   std::vector<std::shared_ptr<Tile>> tiles_;  // row-major, tiles_w_ * tiles_h_

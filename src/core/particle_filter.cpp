@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <unordered_set>
 
 #include "core/occupancy_grid.h"
 #include "core/random_stream.h"
@@ -32,8 +31,13 @@ int resolve_threads(int requested) {
 #endif
 }
 
+size_t scan_bytes(const LaserScan& s) {
+  return sizeof(LaserScan) + s.ranges_m.capacity() * sizeof(float) + 32;  // + control block
+}
+
 // Random stream ids: particles use their index; filter-wide draws use this.
 constexpr uint64_t kResamplingStream = ~0ull;
+constexpr uint64_t kProposalStream = 1ull << 40;  // + particle index
 
 ScanMatcherParams matcher_params(const SlamConfig& c) {
   ScanMatcherParams p;
@@ -53,20 +57,23 @@ ParticleFilter::ParticleFilter(const SlamConfig& config)
     : config_(config),
       threads_(resolve_threads(config.threads)),
       motion_(MotionNoise{config.srr, config.srt, config.str, config.stt}),
-      matcher_(matcher_params(config)) {}
+      matcher_(matcher_params(config)),
+      proposal_params_{config.llsamplerange, config.llsamplestep, config.lasamplerange,
+                       config.lasamplestep} {}
 
 bool ParticleFilter::process(const LaserScan& scan) {
   const Clock::time_point t0 = Clock::now();
   ++stats_.scans;
   if (!initialised_) {
     auto shared = std::make_shared<const LaserScan>(scan);
+    kept_scan_bytes_ += scan_bytes(scan);
     initialise(shared, make_scan_points(scan, config_));
     scans_.push_back({scan.timestamp_s, scan.odometry, update_});
     stats_.total_update_s += seconds_since(t0);
     return true;
   }
 
-  sample_motion(scan);
+  if (config_.sample_every_scan) sample_motion(last_odometry_, scan.odometry);
   const Pose2 step = between(last_odometry_, scan.odometry);
   linear_since_update_m_ += std::hypot(step.x, step.y);
   angular_since_update_rad_ += std::fabs(step.theta);
@@ -77,8 +84,11 @@ bool ParticleFilter::process(const LaserScan& scan) {
     return false;
   }
 
+  if (!config_.sample_every_scan) sample_motion(update_odometry_, scan.odometry);
+  update_odometry_ = scan.odometry;
   ++update_;
   auto shared = std::make_shared<const LaserScan>(scan);
+  kept_scan_bytes_ += scan_bytes(scan);
   const ScanPoints points = make_scan_points(scan, config_);
   match_and_weigh(points);
   resample_if_needed(shared);
@@ -106,20 +116,21 @@ void ParticleFilter::initialise(const std::shared_ptr<const LaserScan>& scan,
                                 const ScanPoints& points) {
   // The map frame is the odometry frame at the first scan, so maps and
   // trajectories line up with the raw odometry.
-  Particle first(config_.delta_m);
+  Particle first(config_.delta_m, tile_memory_.get());
   first.pose = scan->odometry;
-  first.node = std::make_shared<const TrajectoryNode>(first.pose, 0, scan, nullptr);
+  first.node = allocate_counted<TrajectoryNode>(node_memory_.get(), first.pose, 0, scan, nullptr);
   particles_.assign(1, first);
   integrate(points);
   // All particles start from this one and share its map tiles.
   particles_.resize(static_cast<size_t>(config_.particles), particles_.front());
   last_odometry_ = scan->odometry;
+  update_odometry_ = scan->odometry;
   last_update_time_s_ = scan->timestamp_s;
   initialised_ = true;
   stats_.updates = 1;
 }
 
-void ParticleFilter::sample_motion(const LaserScan& scan) {
+void ParticleFilter::sample_motion(const Pose2& odom_from, const Pose2& odom_to) {
   const Clock::time_point t0 = Clock::now();
   const int n = static_cast<int>(particles_.size());
   const uint64_t step = stats_.scans;
@@ -127,7 +138,7 @@ void ParticleFilter::sample_motion(const LaserScan& scan) {
   for (int i = 0; i < n; ++i) {
     RandomStream rng(config_.seed, static_cast<uint64_t>(i), step);
     Particle& p = particles_[static_cast<size_t>(i)];
-    p.pose = motion_.sample(p.pose, last_odometry_, scan.odometry, rng);
+    p.pose = motion_.sample(p.pose, odom_from, odom_to, rng);
   }
   stats_.phases.motion_s += seconds_since(t0);
 }
@@ -144,12 +155,34 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points) {
       p.pose = m.pose;
     else
       ++unmatched;
-    const double l = matcher_.score_and_likelihood(p.map, p.pose, points).log_likelihood;
+    double l;
+    if (config_.improved_proposal) {
+      const Proposal q = gaussian_proposal(matcher_, p.map, p.pose, motion_prior(p), points,
+                                           proposal_params_);
+      RandomStream rng(config_.seed, kProposalStream + static_cast<uint64_t>(i), stats_.scans);
+      p.pose = draw_from(q, rng);
+      l = q.log_eta;
+    } else {
+      l = matcher_.score_and_likelihood(p.map, p.pose, points).log_likelihood;
+    }
     p.log_weight += l;
     p.lineage_log_likelihood += l;
   }
   stats_.unmatched += unmatched;
   stats_.phases.matching_s += seconds_since(t0);
+}
+
+MotionPrior ParticleFilter::motion_prior(const Particle& p) const {
+  // p(x_t | x_{t-1}, u_t) with x_{t-1} the particle's pose at its last update.
+  const Pose2 u = between(p.node->scan->odometry, last_odometry_);
+  MotionPrior prior;
+  prior.mean = compose(p.node->pose, u);
+  const double ax = std::fabs(u.x), ay = std::fabs(u.y), at = std::fabs(u.theta);
+  const double sxy = 0.3 * config_.srr;
+  prior.sigma = {std::max(config_.srr * ax + config_.str * at + sxy * ay, config_.llsamplestep),
+                 std::max(config_.srr * ay + config_.str * at + sxy * ax, config_.llsamplestep),
+                 std::max(config_.stt * at + config_.srt * std::hypot(u.x, u.y), config_.lasamplestep)};
+  return prior;
 }
 
 void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& scan) {
@@ -159,7 +192,8 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   for (size_t i = 0; i < n; ++i) {
     log_weights[i] = particles_[i].log_weight;
     particles_[i].node =
-        std::make_shared<const TrajectoryNode>(particles_[i].pose, update_, scan, particles_[i].node);
+        allocate_counted<TrajectoryNode>(node_memory_.get(), particles_[i].pose, update_, scan,
+                                         particles_[i].node);
   }
   const std::vector<double> w =
       normalize_log_weights(log_weights, 1.0 / (config_.ogain * static_cast<double>(n)));
@@ -171,7 +205,7 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   t0 = Clock::now();
   RandomStream rng(config_.seed, kResamplingStream, static_cast<uint64_t>(update_));
   const std::vector<int> picked = low_variance_resample(w, static_cast<int>(n), rng.uniform());
-  std::vector<Particle> next(n, Particle(config_.delta_m));
+  std::vector<Particle> next(n, Particle(config_.delta_m, tile_memory_.get()));
   const int count = static_cast<int>(n);
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int i = 0; i < count; ++i) {
@@ -207,28 +241,32 @@ size_t ParticleFilter::best_index() const {
 }
 
 std::vector<TimedPose> ParticleFilter::best_trajectory() const {
+  if (particles_.empty()) return {};
+  return trajectory_of(best_index());
+}
+
+std::vector<TimedPose> ParticleFilter::trajectory_of(size_t particle) const {
   std::vector<TimedPose> out;
-  if (particles_.empty()) return out;
-  const std::vector<const TrajectoryNode*> path = lineage(particles_[best_index()].node.get());
+  const std::vector<const TrajectoryNode*> path = lineage(particles_.at(particle).node.get());
   out.reserve(scans_.size());
-  // The map-from-odometry correction at update u is C_u = x_u ⊕ o_u⁻¹. A scan
-  // between updates u and u+1 gets C ⊕ o, with C blended from C_u to C_{u+1}
-  // in proportion to time, so the path has no jumps at updates; scans after the
-  // last update use C_u alone.
-  auto correction = [&](size_t u) {
-    return compose(path[u]->pose, inverse(path[u]->scan->odometry));
+  // A scan between updates u and u+1 is placed twice: forward from x_u and
+  // backward from x_{u+1}, each composed with the odometry in between, and the
+  // two are blended in proportion to time, so the path has no jumps at
+  // updates. Scans after the last update use the forward placement alone.
+  auto place = [&](size_t u, const Pose2& odometry) {
+    return compose(path[u]->pose, between(path[u]->scan->odometry, odometry));
   };
   for (const ScanRecord& r : scans_) {
     const size_t u = static_cast<size_t>(r.update);
-    Pose2 t = correction(u);
+    Pose2 x = place(u, r.odometry);
     if (u + 1 < path.size()) {
       const double t0 = path[u]->scan->timestamp_s, t1 = path[u + 1]->scan->timestamp_s;
       const double f = t1 > t0 ? std::clamp((r.timestamp_s - t0) / (t1 - t0), 0.0, 1.0) : 0.0;
-      const Pose2 t_next = correction(u + 1);
-      t = {t.x + f * (t_next.x - t.x), t.y + f * (t_next.y - t.y),
-           normalize_angle(t.theta + f * normalize_angle(t_next.theta - t.theta))};
+      const Pose2 b = place(u + 1, r.odometry);
+      x = {x.x + f * (b.x - x.x), x.y + f * (b.y - x.y),
+           normalize_angle(x.theta + f * normalize_angle(b.theta - x.theta))};
     }
-    out.push_back({r.timestamp_s, compose(t, r.odometry)});
+    out.push_back({r.timestamp_s, x});
   }
   return out;
 }
@@ -240,26 +278,13 @@ MapImage ParticleFilter::best_map() const {
 
 FilterMemory ParticleFilter::memory() const {
   FilterMemory m;
-  std::unordered_set<const void*> tiles, nodes;
-  for (const Particle& p : particles_) {
-    p.map.for_each_tile([&](const GridMap::Tile* t) { tiles.insert(t); });
-    m.tile_index_bytes += p.map.index_bytes();
-    // Walk up the lineage until reaching a node already counted.
-    for (const TrajectoryNode* n = p.node.get(); n && nodes.insert(n).second; n = n->parent.get())
-      continue;
-  }
-  m.unique_tiles = tiles.size();
-  m.tile_bytes = tiles.size() * GridMap::tile_bytes();
-  m.trajectory_nodes = nodes.size();
-  // Each update's scan is shared by all the nodes of that update: count it once.
-  std::unordered_set<const void*> scans;
-  size_t scan_bytes = 0;
-  for (const void* v : nodes) {
-    const auto* n = static_cast<const TrajectoryNode*>(v);
-    if (n->scan && scans.insert(n->scan.get()).second)
-      scan_bytes += sizeof(LaserScan) + n->scan->ranges_m.capacity() * sizeof(float);
-  }
-  m.trajectory_bytes = nodes.size() * sizeof(TrajectoryNode) + scan_bytes;
+  m.unique_tiles = static_cast<size_t>(tile_memory_->objects.load());
+  m.tile_bytes = static_cast<size_t>(tile_memory_->bytes.load());
+  for (const Particle& p : particles_) m.tile_index_bytes += p.map.index_bytes();
+  m.tile_index_bytes += particles_.capacity() * sizeof(Particle);
+  m.trajectory_nodes = static_cast<size_t>(node_memory_->objects.load());
+  // Every surviving lineage passes through every update, so each update's scan stays.
+  m.trajectory_bytes = static_cast<size_t>(node_memory_->bytes.load()) + kept_scan_bytes_;
   m.scan_record_bytes = scans_.capacity() * sizeof(ScanRecord);
   return m;
 }

@@ -23,7 +23,9 @@
 #include "core/grid_map.h"
 #include "core/laser_scan.h"
 #include "core/map_image.h"
+#include "core/memory_counter.h"
 #include "core/motion_model.h"
+#include "core/proposal.h"
 #include "core/scan_matcher.h"
 #include "core/slam_config.h"
 #include "core/trajectory_tree.h"
@@ -37,7 +39,7 @@ struct Particle {
   double lineage_log_likelihood = 0.0;  // Σ log p(z|x) over the whole path
   std::shared_ptr<const TrajectoryNode> node;
 
-  explicit Particle(double delta_m) : map(delta_m) {}
+  Particle(double delta_m, MemoryCounter* counter) : map(delta_m, counter) {}
 };
 
 // Wall-clock seconds spent in each step, summed over the run.
@@ -87,6 +89,8 @@ class ParticleFilter {
   // The best particle's path, one pose for every scan given so far: its pose
   // at each update, composed with odometry for the scans in between.
   std::vector<TimedPose> best_trajectory() const;
+  // The same for any particle.
+  std::vector<TimedPose> trajectory_of(size_t particle) const;
   // The best particle's map, ray-cast from its whole path.
   MapImage best_map() const;
 
@@ -103,25 +107,33 @@ class ParticleFilter {
 
   bool update_due(const LaserScan& scan) const;
   void initialise(const std::shared_ptr<const LaserScan>& scan, const ScanPoints& points);
-  void sample_motion(const LaserScan& scan);
+  void sample_motion(const Pose2& odom_from, const Pose2& odom_to);
   void match_and_weigh(const ScanPoints& points);
+  MotionPrior motion_prior(const Particle& p) const;
   void resample_if_needed(const std::shared_ptr<const LaserScan>& scan);
   void integrate(const ScanPoints& points);
 
   SlamConfig config_;
   int threads_;
+  // Live bytes of tiles and trajectory nodes; declared before everything that
+  // holds them, so it is destroyed last.
+  std::unique_ptr<MemoryCounter> tile_memory_ = std::make_unique<MemoryCounter>();
+  std::unique_ptr<MemoryCounter> node_memory_ = std::make_unique<MemoryCounter>();
   MotionModel motion_;
   ScanMatcher matcher_;
+  ProposalParams proposal_params_;
   std::vector<Particle> particles_;
   std::vector<ScanRecord> scans_;
   FilterStats stats_;
 
   bool initialised_ = false;
-  Pose2 last_odometry_;
+  Pose2 last_odometry_;    // odometry of the previous scan
+  Pose2 update_odometry_;  // odometry at the last update
   double linear_since_update_m_ = 0.0;
   double angular_since_update_rad_ = 0.0;
   double last_update_time_s_ = 0.0;
   int update_ = 0;
+  size_t kept_scan_bytes_ = 0;
 };
 
 }  // namespace rbpf

@@ -26,19 +26,22 @@ std::vector<int> low_variance_resample(const std::vector<double>& w, int count, 
   if (w.empty() || count <= 0) return out;
   out.reserve(static_cast<size_t>(count));
   double total = 0.0;
-  for (double x : w) total += x;
-  const double step = total / count;
-  double target = u0 * step;
-  double cumulative = 0.0;
-  for (size_t i = 0; i < w.size() && static_cast<int>(out.size()) < count; ++i) {
-    cumulative += w[i];
-    while (cumulative > target && static_cast<int>(out.size()) < count) {
-      out.push_back(static_cast<int>(i));
-      target += step;
-    }
+  int last_positive = -1;
+  for (size_t i = 0; i < w.size(); ++i) {
+    total += w[i];
+    if (w[i] > 0.0) last_positive = static_cast<int>(i);
   }
-  // Rounding can leave the last target a hair above the total: give it the last particle.
-  while (static_cast<int>(out.size()) < count) out.push_back(static_cast<int>(w.size() - 1));
+  if (last_positive < 0) last_positive = static_cast<int>(w.size()) - 1;  // all zero: keep order
+  const double step = total / count;
+  double cumulative = 0.0;
+  size_t i = 0;
+  for (int k = 0; k < count; ++k) {
+    const double target = (u0 + k) * step;  // not accumulated: no drift past the total
+    while (i < w.size() && cumulative + w[i] <= target) cumulative += w[i++];
+    // Rounding can still put the last target at the total: it belongs to the
+    // last particle that has weight.
+    out.push_back(i < w.size() ? static_cast<int>(i) : last_positive);
+  }
   return out;
 }
 

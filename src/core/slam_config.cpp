@@ -56,6 +56,13 @@ std::vector<std::string> SlamConfig::validate() const {
   require(e, std::isfinite(occupied_threshold) && occupied_threshold > 0.0 &&
                  occupied_threshold < 1.0,
           "occupied_threshold", "in (0, 1)", occupied_threshold);
+  require(e, finite_non_negative(llsamplerange), "llsamplerange", ">= 0", llsamplerange);
+  require(e, finite_positive(llsamplestep), "llsamplestep", "> 0", llsamplestep);
+  require(e, finite_non_negative(lasamplerange), "lasamplerange", ">= 0", lasamplerange);
+  require(e, finite_positive(lasamplestep), "lasamplestep", "> 0", lasamplestep);
+  require(e, llsamplerange / llsamplestep <= 10 && lasamplerange / lasamplestep <= 10,
+          "llsamplerange/llsamplestep and lasamplerange/lasamplestep", "<= 10 (samples per axis)",
+          llsamplerange / llsamplestep);
   return e;
 }
 

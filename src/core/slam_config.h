@@ -32,6 +32,9 @@ struct SlamConfig {
   double srt = 0.2;  // rotation noise from translation
   double str = 0.1;  // translation noise from rotation
   double stt = 0.2;  // rotation noise from rotation
+  // true: draw motion noise at every scan (GMapping); false: once per update,
+  // for the whole odometry increment since the last one (the paper's u_{t-1}).
+  bool sample_every_scan = true;
 
   // --- scan matcher (the proposal's mode search) ---------------------------------
   double sigma = 0.05;          // endpoint match: score += exp(-d^2 / sigma)
@@ -44,6 +47,13 @@ struct SlamConfig {
   int lskip = 0;                // use every (lskip+1)-th beam
   double minimum_score = 0.0;   // below: keep the odometry pose
   bool free_cell_check = false; // match only cells with free space in front (see ScanMatcher)
+
+  // --- improved proposal (Eq. 9-12): sample around the mode, draw from N(μ, Σ) ---
+  bool improved_proposal = false;
+  double llsamplerange = 0.01;    // ± linear sampling range [m]
+  double llsamplestep = 0.01;     // linear sampling step [m]
+  double lasamplerange = 0.005;   // ± angular sampling range [rad]
+  double lasamplestep = 0.005;    // angular sampling step [rad]
 
   // --- resampling ------------------------------------------------------------------
   double resample_threshold = 0.5;  // resample when Neff < threshold * N

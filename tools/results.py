@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Runs rbpf-slam on the benchmark logs and writes docs/RESULTS.md.
+
+For each dataset: `rbpf-slam map` with the given particles/seed/threads, then
+`rbpf-slam eval --json`; the table is made from summary.json and the eval
+JSON, never typed by hand. Usage:
+    tools/results.py [--datasets DIR] [--particles 30] [--seed 0] [--threads 0]
+                     [--out docs/RESULTS.md] [--work out/results] [NAME ...]
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEFAULT_DATASETS = ["intel", "aces", "mit-killian"]
+# Acceptance bounds on the mean translational error (N = 30, default parameters)
+# and upstream GMapping's figures on the same logs, from the issue tracker.
+BOUNDS = {"intel": 0.040, "aces": 0.050, "mit-killian": 0.50}
+GMAPPING = {"intel": "0.0397 ± 0.0344 m, 1.90 ± 1.67°", "aces": "0.0506 ± 0.0492 m, 1.06°",
+            "mit-killian": "1.32 ± 3.48 m"}
+
+
+def sh(cmd):
+    return subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+
+
+def cpu_name():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("names", nargs="*", default=DEFAULT_DATASETS)
+    ap.add_argument("--datasets", default=os.environ.get("RBPF_DATASETS",
+                                                         os.path.join(ROOT, "..", "shared", "datasets")))
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "src", "app", "rbpf-slam"))
+    ap.add_argument("--particles", type=int, default=30)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "RESULTS.md"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "out", "results"))
+    a = ap.parse_args()
+
+    commit = sh(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"]).strip()
+    dirty = sh(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"]).strip()
+    rows = []
+    for name in a.names:
+        log = os.path.join(a.datasets, name + ".clf.gz")
+        rel = os.path.join(a.datasets, name + ".relations")
+        if not (os.path.exists(log) and os.path.exists(rel)):
+            print(f"skipping {name}: not found in {a.datasets}", file=sys.stderr)
+            continue
+        out = os.path.join(a.work, name)
+        print(f"mapping {name} ...", file=sys.stderr)
+        sh([a.bin, "map", log, "--out", out, "--particles", str(a.particles), "--seed", str(a.seed),
+            "--threads", str(a.threads), "--quiet"])
+        sh([a.bin, "eval", "--relations", rel, os.path.join(out, "trajectory.txt"),
+            "--json", os.path.join(out, "eval.json")])
+        with open(os.path.join(out, "summary.json")) as f:
+            summary = json.load(f)
+        with open(os.path.join(out, "eval.json")) as f:
+            ev = json.load(f)
+        rows.append((name, summary, ev))
+
+    lines = [
+        "# Accuracy and time on the benchmark logs",
+        "",
+        f"Made by `tools/results.py` on {datetime.date.today().isoformat()}, commit `{commit}`"
+        + (" (with uncommitted changes)" if dirty else "") + f", on {cpu_name()}, "
+        f"{os.cpu_count()} logical CPUs. Default parameters (GMapping's ROS defaults), "
+        f"N = {a.particles}, seed {a.seed}. Metric: Kümmerle et al. (2009) relations, "
+        "mean ± sample std.",
+        "",
+        "| log | relations | trans. error [m] | rot. error [deg] | bound | N | seed | threads | updates | time [s] | ms/update | peak RSS [MB] | upstream GMapping |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, s, ev in rows:
+        f = s["filter"]
+        bound = BOUNDS.get(name)
+        ok = "" if bound is None else (f"≤ {bound:.3f} " + ("✓" if ev["trans_m"]["mean"] <= bound else "✗"))
+        lines.append(
+            f"| {name} | {ev['matched']}/{ev['relations']} "
+            f"| {ev['trans_m']['mean']:.4f} ± {ev['trans_m']['std']:.4f} "
+            f"| {ev['rot_deg']['mean']:.3f} ± {ev['rot_deg']['std']:.3f} | {ok} "
+            f"| {f['particles_final']} | {f['seed']} | {f['threads']} | {f['updates']} "
+            f"| {s['time_s']['total']:.1f} | {s['update_ms']['mean']:.2f} "
+            f"| {s['memory']['peak_rss_bytes'] / 1e6:.0f} | {GMAPPING.get(name, '')} |")
+    lines += ["", "Time per phase [s]:", "",
+              "| log | motion | matching | weighting | resampling | map update |", "|---|---|---|---|---|---|"]
+    for name, s, _ in rows:
+        t = s["time_s"]
+        lines.append(f"| {name} | {t['motion']:.2f} | {t['matching']:.2f} | {t['weighting']:.2f} "
+                     f"| {t['resampling']:.2f} | {t['map_update']:.2f} |")
+    os.makedirs(os.path.dirname(a.out), exist_ok=True)
+    with open(a.out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
