@@ -1,5 +1,6 @@
 # The `rbpf-slam` command: map, eval, simulate.
 add_library(rbpf_app_support STATIC
+  byte_size.cpp
   config_fields.cpp
   progress.cpp
   resource_usage.cpp

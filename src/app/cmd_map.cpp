@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/byte_size.h"
 #include "app/config_fields.h"
 #include "app/progress.h"
 #include "app/resource_usage.h"
@@ -26,6 +27,7 @@ struct MapArgs {
   std::string log, out_dir, config_file;
   std::vector<std::string> assignments;
   int particles = -1, threads = -1;
+  std::string memory_budget;
   int64_t seed = -1;
   bool strict = false, quiet = false;
 };
@@ -37,6 +39,7 @@ SlamConfig build_config(const MapArgs& a) {
   if (a.particles >= 0) c.particles = a.particles;
   if (a.threads >= 0) c.threads = a.threads;
   if (a.seed >= 0) c.seed = static_cast<uint64_t>(a.seed);
+  if (!a.memory_budget.empty()) c.memory_budget_bytes = parse_byte_size(a.memory_budget);
   const std::vector<std::string> errors = c.validate();
   if (!errors.empty()) {
     std::string msg = "invalid configuration:";
@@ -78,6 +81,17 @@ nlohmann::json summary_json(const MapArgs& a, const SlamConfig& c, const Particl
                  {"tile_index_bytes", m.tile_index_bytes},
                  {"trajectory_nodes", m.trajectory_nodes},
                  {"trajectory_bytes", m.trajectory_bytes}};
+  nlohmann::json changes = nlohmann::json::array();
+  for (const ParticleCountChange& e : s.particle_changes)
+    changes.push_back({{"update", e.update}, {"from", e.from}, {"to", e.to},
+                       {"held_bytes", e.held_bytes}});
+  j["memory_budget"] = {{"budget_bytes", c.memory_budget_bytes},
+                        {"particle_changes", changes},
+                        {"over_budget_with_one_particle", s.over_budget_with_one_particle}};
+  nlohmann::json trace = nlohmann::json::array();
+  for (const MemorySample& m_s : s.memory_trace)
+    trace.push_back({m_s.update, m_s.particles, m_s.filter_bytes});
+  j["memory_trace"] = {{"columns", {"update", "particles", "filter_bytes"}}, {"rows", trace}};
   j["config"] = config_to_json(c);
   return j;
 }
@@ -101,14 +115,27 @@ void run_map(const MapArgs& a) {
                 config.particles, filter.threads(), static_cast<unsigned long long>(config.seed));
   Progress progress("map");
   LaserScan scan;
+  size_t changes_reported = 0;
   while (reader.next_scan(scan)) {
     filter.process(scan);
+    const auto& changes = filter.stats().particle_changes;
+    if (changes_reported == 0 && !changes.empty()) {
+      progress.finish();
+      std::fprintf(stderr,
+                   "memory budget: %.0f MiB held, lowering particles from %d to %d "
+                   "(further changes are listed in summary.json)\n",
+                   changes[0].held_bytes / 1048576.0, changes[0].from, changes[0].to);
+      changes_reported = 1;
+    }
     progress.update(reader.progress(), filter.stats().scans, filter.stats().updates);
   }
   progress.finish();
   if (!reader.stats().stream_error.empty())
     std::fprintf(stderr, "warning: %s; mapped the %zu scans read before it\n",
                  reader.stats().stream_error.c_str(), reader.stats().laser_scans);
+  if (filter.stats().over_budget_with_one_particle)
+    std::fprintf(stderr, "warning: the memory budget is too small even for one particle; "
+                         "ran with one particle over budget\n");
   if (filter.stats().scans == 0) throw std::runtime_error(a.log + ": no laser scans in the log");
 
   const std::filesystem::path dir(a.out_dir);
@@ -121,9 +148,10 @@ void run_map(const MapArgs& a) {
   if (!(out << summary.dump(2) << "\n"))
     throw std::runtime_error("cannot write " + (dir / "summary.json").string());
   if (!a.quiet) {
-    std::printf("%zu scans, %zu updates, %zu resamplings in %.1f s (%.2f ms per update)\n",
+    std::printf("%zu scans, %zu updates, %zu resamplings in %.1f s (%.2f ms per update), "
+                "%zu particles at the end\n",
                 filter.stats().scans, filter.stats().updates, filter.stats().resamplings, wall_s,
-                summary["update_ms"]["mean"].get<double>());
+                summary["update_ms"]["mean"].get<double>(), filter.particles().size());
     std::printf("wrote %s/{map.pgm,map.yaml,map.png,trajectory.txt,summary.json}\n",
                 a.out_dir.c_str());
   }
@@ -139,6 +167,8 @@ void add_map_command(CLI::App& app) {
   cmd->add_option("--particles", args->particles, "number of particles (default 30)");
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores)");
   cmd->add_option("--seed", args->seed, "run seed (default 0)");
+  cmd->add_option("--memory-budget", args->memory_budget,
+                  "cap the particles to fit, e.g. 1GiB, 512MiB (default: none)");
   cmd->add_option("--config", args->config_file, "JSON file of parameters");
   cmd->add_option("--set", args->assignments, "set a parameter, e.g. --set sigma=0.05");
   cmd->add_flag("--strict", args->strict, "stop at the first malformed log line");

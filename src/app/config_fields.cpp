@@ -23,6 +23,7 @@ const std::vector<Field>& fields() {
       {"particles", &SlamConfig::particles, "number of particles N"},
       {"threads", &SlamConfig::threads, "worker threads, 0 = all cores"},
       {"seed", &SlamConfig::seed, "run seed for every random draw"},
+      {"memory_budget_bytes", &SlamConfig::memory_budget_bytes, "cap particles to fit, 0 = none"},
       {"max_range_m", &SlamConfig::max_range_m, "readings >= this are no-return [m]"},
       {"usable_range_m", &SlamConfig::usable_range_m, "readings beyond are not matched [m]"},
       {"min_range_m", &SlamConfig::min_range_m, "readings <= this are invalid [m]"},

@@ -9,6 +9,7 @@ add_library(rbpf_core STATIC
   resampler.cpp
   trajectory_tree.cpp
   occupancy_grid.cpp
+  particle_budget.cpp
   particle_filter.cpp
 )
 target_link_libraries(rbpf_core PUBLIC rbpf_types)

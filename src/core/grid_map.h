@@ -73,6 +73,10 @@ class GridMap {
       if (t) f(t.get());
   }
   static constexpr size_t tile_bytes() { return sizeof(Tile); }
+  // Cells in the bounding box of the tile index (what a dense copy would need).
+  size_t extent_cells() const {
+    return static_cast<size_t>(tiles_w_) * tiles_h_ * kTileSize * kTileSize;
+  }
 
  private:
   Tile& writable_tile(int ix, int iy);

@@ -59,7 +59,9 @@ ParticleFilter::ParticleFilter(const SlamConfig& config)
       motion_(MotionNoise{config.srr, config.srt, config.str, config.stt}),
       matcher_(matcher_params(config)),
       proposal_params_{config.llsamplerange, config.llsamplestep, config.lasamplerange,
-                       config.lasamplestep} {}
+                       config.lasamplestep},
+      budget_(config.memory_budget_bytes, config.particles),
+      target_particles_(config.particles) {}
 
 bool ParticleFilter::process(const LaserScan& scan) {
   const Clock::time_point t0 = Clock::now();
@@ -99,6 +101,7 @@ bool ParticleFilter::process(const LaserScan& scan) {
   last_update_time_s_ = scan.timestamp_s;
   ++stats_.updates;
   scans_.push_back({scan.timestamp_s, scan.odometry, update_});
+  account_memory();
   const double dt = seconds_since(t0);
   stats_.total_update_s += dt;
   stats_.max_update_s = std::max(stats_.max_update_s, dt);
@@ -200,19 +203,26 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   stats_.last_neff = effective_sample_size(w);
   stats_.phases.weighting_s += seconds_since(t0);
 
-  if (stats_.last_neff >= config_.resample_threshold * static_cast<double>(n)) return;
+  // Lowering the count for the budget cannot wait; raising it waits for a
+  // resampling the weights ask for.
+  const bool shrink = static_cast<size_t>(target_particles_) < n;
+  if (!shrink && stats_.last_neff >= config_.resample_threshold * static_cast<double>(n)) return;
 
   t0 = Clock::now();
+  const int count = target_particles_;
   RandomStream rng(config_.seed, kResamplingStream, static_cast<uint64_t>(update_));
-  const std::vector<int> picked = low_variance_resample(w, static_cast<int>(n), rng.uniform());
-  std::vector<Particle> next(n, Particle(config_.delta_m, tile_memory_.get()));
-  const int count = static_cast<int>(n);
+  const std::vector<int> picked = low_variance_resample(w, count, rng.uniform());
+  std::vector<Particle> next(static_cast<size_t>(count),
+                             Particle(config_.delta_m, tile_memory_.get()));
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int i = 0; i < count; ++i) {
     Particle& p = next[static_cast<size_t>(i)];
     p = particles_[static_cast<size_t>(picked[static_cast<size_t>(i)])];
     p.log_weight = 0.0;
   }
+  if (static_cast<size_t>(count) != n)
+    stats_.particle_changes.push_back(
+        {update_, static_cast<int>(n), count, memory().total_bytes()});
   particles_.swap(next);
   next.clear();  // releases the tiles and nodes of lineages that died
   ++stats_.resamplings;
@@ -274,6 +284,26 @@ std::vector<TimedPose> ParticleFilter::trajectory_of(size_t particle) const {
 MapImage ParticleFilter::best_map() const {
   if (particles_.empty()) return render_map({}, config_);
   return render_map(lineage(particles_[best_index()].node.get()), config_);
+}
+
+void ParticleFilter::account_memory() {
+  const bool trace = update_ % kMemoryTraceEvery == 0;
+  if (!budget_.enabled() && !trace) return;
+  const size_t held = memory().total_bytes();
+  const int n = static_cast<int>(particles_.size());
+  if (trace) stats_.memory_trace.push_back({update_, n, held});
+  if (!budget_.enabled()) return;
+  const size_t reserve = map_reserve_bytes();
+  target_particles_ = budget_.next_count(held, reserve, n);
+  if (n == 1 && held > budget_.usable_bytes(reserve)) stats_.over_budget_with_one_particle = true;
+}
+
+size_t ParticleFilter::map_reserve_bytes() const {
+  if (particles_.empty()) return 0;
+  // render_map: 8 B of counts and 1 B of image per cell, 1 B per pixel when
+  // written, and a 40 B ray for each 4 B range kept.
+  const size_t cells = particles_[best_index()].map.extent_cells();
+  return cells * 10 + kept_scan_bytes_ * 10;
 }
 
 FilterMemory ParticleFilter::memory() const {

@@ -25,6 +25,7 @@
 #include "core/map_image.h"
 #include "core/memory_counter.h"
 #include "core/motion_model.h"
+#include "core/particle_budget.h"
 #include "core/proposal.h"
 #include "core/scan_matcher.h"
 #include "core/slam_config.h"
@@ -51,6 +52,21 @@ struct PhaseTimes {
   double map_update_s = 0.0;
 };
 
+// A change of the particle count made by the memory budget.
+struct ParticleCountChange {
+  int update = 0;
+  int from = 0;
+  int to = 0;
+  size_t held_bytes = 0;  // filter memory when the change was decided
+};
+
+// The filter's memory at an update, for memory-over-time reports.
+struct MemorySample {
+  int update = 0;
+  int particles = 0;
+  size_t filter_bytes = 0;
+};
+
 struct FilterStats {
   size_t scans = 0;        // scans given to process()
   size_t updates = 0;      // filter updates (the first scan included)
@@ -60,6 +76,9 @@ struct FilterStats {
   double total_update_s = 0.0;  // time in updates (steps 2-5 and the update's step 1)
   double max_update_s = 0.0;
   PhaseTimes phases;
+  std::vector<ParticleCountChange> particle_changes;
+  bool over_budget_with_one_particle = false;
+  std::vector<MemorySample> memory_trace;  // every kMemoryTraceEvery updates
 };
 
 // The memory the filter holds, counted from its data structures.
@@ -96,6 +115,9 @@ class ParticleFilter {
 
   const FilterStats& stats() const { return stats_; }
   FilterMemory memory() const;
+  // Bytes the output map will need when rendered (kept free under a budget).
+  size_t map_reserve_bytes() const;
+  static constexpr int kMemoryTraceEvery = 25;
   int threads() const { return threads_; }
 
  private:
@@ -112,6 +134,7 @@ class ParticleFilter {
   MotionPrior motion_prior(const Particle& p) const;
   void resample_if_needed(const std::shared_ptr<const LaserScan>& scan);
   void integrate(const ScanPoints& points);
+  void account_memory();
 
   SlamConfig config_;
   int threads_;
@@ -122,6 +145,8 @@ class ParticleFilter {
   MotionModel motion_;
   ScanMatcher matcher_;
   ProposalParams proposal_params_;
+  ParticleBudget budget_;
+  int target_particles_;
   std::vector<Particle> particles_;
   std::vector<ScanRecord> scans_;
   FilterStats stats_;

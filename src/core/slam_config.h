@@ -16,6 +16,7 @@ struct SlamConfig {
   int particles = 30;                  // N
   int threads = 0;                     // 0: all cores
   uint64_t seed = 0;                   // run seed; every random draw derives from it
+  uint64_t memory_budget_bytes = 0;    // 0: none; else N is capped to fit (ParticleBudget)
 
   // --- sensor ------------------------------------------------------------------
   double max_range_m = 50.0;     // readings >= this are "no return"

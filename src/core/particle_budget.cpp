@@ -1,0 +1,26 @@
+#include "core/particle_budget.h"
+
+#include <algorithm>
+
+namespace rbpf {
+
+size_t ParticleBudget::usable_bytes(size_t reserve_bytes) const {
+  const size_t share = budget_bytes_ / 5 * 4;
+  return share > reserve_bytes ? share - reserve_bytes : 0;
+}
+
+int ParticleBudget::next_count(size_t held_bytes, size_t reserve_bytes, int current) const {
+  if (!enabled()) return requested_;
+  const double usable = static_cast<double>(usable_bytes(reserve_bytes));
+  const double held = static_cast<double>(held_bytes);
+  if (held > usable) {
+    const int proportional = static_cast<int>(current * (usable / held) * 0.9);
+    // Never below 1; never more than halved in one step; at least one fewer.
+    return std::max({1, current / 2, std::min(proportional, current - 1)});
+  }
+  if (current < requested_ && held < 0.6 * usable)
+    return std::min(requested_, current + std::max(1, current / 4));
+  return current;
+}
+
+}  // namespace rbpf

@@ -1,0 +1,34 @@
+// ParticleBudget: how many particles fit in a memory budget.
+//
+// The filter reports the bytes it holds after every update (FilterMemory) and
+// a reserve for what it still has to build (the output map). When that would
+// pass the usable share of the budget, the count for the next resampling is
+// lowered in proportion (at most halved at once, never below 1); when memory
+// is well below it, the count grows back by a quarter at a time toward the
+// requested N. Resampling to fewer particles keeps the best-weighted lineages.
+#pragma once
+
+#include <cstddef>
+
+namespace rbpf {
+
+class ParticleBudget {
+ public:
+  // budget_bytes == 0: no budget.
+  ParticleBudget(size_t budget_bytes, int requested_particles)
+      : budget_bytes_(budget_bytes), requested_(requested_particles) {}
+
+  bool enabled() const { return budget_bytes_ > 0; }
+  // Bytes the filter's own structures may use: 80% of the budget (the rest
+  // covers the program, the allocator's slack and transient buffers) minus
+  // the reserve.
+  size_t usable_bytes(size_t reserve_bytes) const;
+  // The particle count to resample to next.
+  int next_count(size_t held_bytes, size_t reserve_bytes, int current) const;
+
+ private:
+  size_t budget_bytes_;
+  int requested_;
+};
+
+}  // namespace rbpf
