@@ -2,24 +2,33 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <limits>
 
 namespace rbpf {
 
 const MapCell GridMap::kEmptyCell{};
 
 GridMap::GridMap(double delta_m, MemoryCounter* counter)
-    : delta_m_(delta_m), inv_delta_(1.0 / delta_m), counter_(counter) {}
+    : delta_m_(delta_m),
+      inv_delta_(1.0 / delta_m),
+      mean_unit_m_(delta_m / MapCell::kMeanScale),
+      counter_(counter) {}
 
 void GridMap::add_endpoint(double x, double y) {
   const int ix = world_to_cell(x), iy = world_to_cell(y);
   MapCell& c = writable_tile(ix, iy).cells[((iy & (kTileSize - 1)) << kTileBits) |
                                            (ix & (kTileSize - 1))];
+  if (c.hits == std::numeric_limits<uint16_t>::max()) return;  // saturated: mean is settled
   c.hits += 1;
-  const float dx = static_cast<float>(x - cell_centre(ix));
-  const float dy = static_cast<float>(y - cell_centre(iy));
-  const float inv_n = 1.0f / static_cast<float>(c.hits);
-  c.mean_dx += (dx - c.mean_dx) * inv_n;
-  c.mean_dy += (dy - c.mean_dy) * inv_n;
+  // Running mean in cell units, rounded back to fixed point.
+  const double inv_n = 1.0 / c.hits;
+  auto update = [&](int16_t& mean, double offset_m) {
+    const double m = mean + (offset_m / mean_unit_m_ - mean) * inv_n;
+    mean = static_cast<int16_t>(std::clamp(std::lround(m), -32767L, 32767L));
+  };
+  update(c.mean_x, x - cell_centre(ix));
+  update(c.mean_y, y - cell_centre(iy));
 }
 
 GridMap::Tile& GridMap::writable_tile(int ix, int iy) {

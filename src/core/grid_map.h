@@ -1,8 +1,9 @@
 // GridMap: one particle's map m^(i), an endpoint map made of copy-on-write tiles.
 //
 // As in GMapping's particle maps, a cell records only laser endpoints: how many
-// fell into it and their mean position (kept relative to the cell centre, so
-// float precision does not depend on how far the cell is from the origin). The
+// fell into it and their mean position, kept relative to the cell centre in
+// 16-bit fixed point (delta / 65534, under a micrometre at 5 cm cells), so a
+// cell is 6 bytes and its precision does not depend on where it is. The
 // scan matcher scores a beam against that mean, which gives sub-cell accuracy.
 //
 // Cell (ix, iy) is centred on (ix, iy) * delta_m. The map is unbounded: tiles
@@ -27,10 +28,12 @@
 
 namespace rbpf {
 
+// 6 bytes: the mean endpoint as a fixed-point fraction of a cell, and a count.
 struct MapCell {
-  float mean_dx = 0.0f;  // mean endpoint minus cell centre [m]
-  float mean_dy = 0.0f;
-  uint32_t hits = 0;     // endpoints counted
+  static constexpr double kMeanScale = 65534.0;  // [-0.5, 0.5] cell -> [-32767, 32767]
+  int16_t mean_x = 0;  // (mean endpoint - cell centre) / delta * kMeanScale
+  int16_t mean_y = 0;
+  uint16_t hits = 0;   // endpoints counted; saturates (the mean is then kept)
 };
 
 class GridMap {
@@ -45,19 +48,34 @@ class GridMap {
   explicit GridMap(double delta_m, MemoryCounter* counter = nullptr);
 
   double delta_m() const { return delta_m_; }
-  int world_to_cell(double w) const { return static_cast<int>(std::floor(w * inv_delta_ + 0.5)); }
+  // floor(w / delta + 0.5), without a libm call on the hot path.
+  int world_to_cell(double w) const {
+    const double v = w * inv_delta_ + 0.5;
+    const int i = static_cast<int>(v);  // truncates toward zero
+    return i - (v < i);
+  }
   double cell_centre(int i) const { return i * delta_m_; }
+  // The mean endpoint of `c`, relative to its cell centre [m].
+  double mean_dx_m(const MapCell& c) const { return c.mean_x * mean_unit_m_; }
+  double mean_dy_m(const MapCell& c) const { return c.mean_y * mean_unit_m_; }
+  double mean_unit_m() const { return mean_unit_m_; }  // metres per fixed-point unit
 
   // The cell at (ix, iy); an empty cell where nothing was recorded.
   const MapCell& cell(int ix, int iy) const {
+    const Tile* t = tile_of(ix, iy);
+    if (!t) return kEmptyCell;
+    return t->cells[((iy & (kTileSize - 1)) << kTileBits) | (ix & (kTileSize - 1))];
+  }
+
+  // The tile holding cell (ix, iy); nullptr where nothing was recorded. Its
+  // cell (ix, iy) is cells[((iy & (kTileSize-1)) << kTileBits) | (ix & (kTileSize-1))].
+  const Tile* tile_of(int ix, int iy) const {
     const int tx = (ix >> kTileBits) - tile_x0_;
     const int ty = (iy >> kTileBits) - tile_y0_;
     if (static_cast<unsigned>(tx) >= static_cast<unsigned>(tiles_w_) ||
         static_cast<unsigned>(ty) >= static_cast<unsigned>(tiles_h_))
-      return kEmptyCell;
-    const Tile* t = tiles_[static_cast<size_t>(ty) * tiles_w_ + tx].get();
-    if (!t) return kEmptyCell;
-    return t->cells[((iy & (kTileSize - 1)) << kTileBits) | (ix & (kTileSize - 1))];
+      return nullptr;
+    return tiles_[static_cast<size_t>(ty) * tiles_w_ + tx].get();
   }
 
   // Records a laser endpoint at world (x, y): hits += 1, running mean updated.
@@ -85,6 +103,7 @@ class GridMap {
   static const MapCell kEmptyCell;
   double delta_m_;
   double inv_delta_;
+  double mean_unit_m_;
   MemoryCounter* counter_;
   int tile_x0_ = 0, tile_y0_ = 0;  // tile coordinates of tiles_[0]
   int tiles_w_ = 0, tiles_h_ = 0;

@@ -1,9 +1,22 @@
 #include "core/scan_matcher.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace rbpf {
+namespace {
+
+// exp(x) for the beam score. With the default kernel and sigma the argument is
+// in [-0.23, 0], where a degree-8 Taylor polynomial is within 6e-9 (relative)
+// of exp and costs a fifth of a libm call; elsewhere libm is used.
+inline double score_exp(double x) {
+  if (x < -0.5) return std::exp(x);
+  return 1.0 + x * (1.0 + x * (1.0 / 2 + x * (1.0 / 6 + x * (1.0 / 24 + x * (1.0 / 120 +
+         x * (1.0 / 720 + x * (1.0 / 5040 + x * (1.0 / 40320))))))));
+}
+
+}  // namespace
 
 template <bool kLikelihood>
 ScoreAndLikelihood ScanMatcher::evaluate(const GridMap& map, const Pose2& robot_pose,
@@ -11,33 +24,56 @@ ScoreAndLikelihood ScanMatcher::evaluate(const GridMap& map, const Pose2& robot_
   const Pose2 lp = compose(robot_pose, scan.laser_offset);
   const double c = std::cos(lp.theta), s = std::sin(lp.theta);
   const double delta = map.delta_m();
+  const double mean_unit = map.mean_unit_m();
   const double inv_sigma = 1.0 / p_.sigma;
   const double inv_lsigma = 1.0 / p_.lsigma;
   const double no_match_log_likelihood = -0.5 * inv_lsigma;
   const int k = p_.kernel_size;
   constexpr double kNone = std::numeric_limits<double>::infinity();
 
+  constexpr int kMask = GridMap::kTileSize - 1;
+
   ScoreAndLikelihood out;
   for (const BeamPoint& b : scan.matched) {
     const double ex = lp.x + c * b.x - s * b.y;
     const double ey = lp.y + s * b.x + c * b.y;
     const int ix = map.world_to_cell(ex), iy = map.world_to_cell(ey);
-    const int fdx = map.world_to_cell(lp.x + c * b.fx - s * b.fy) - ix;
-    const int fdy = map.world_to_cell(lp.y + s * b.fx + c * b.fy) - iy;
+    // d² from the endpoint to the mean of cell (cx, cy), or kNone if empty.
+    auto cell_d2 = [&](const MapCell& cell, int cx, int cy) {
+      const double mx = cx * delta + cell.mean_x * mean_unit - ex;
+      const double my = cy * delta + cell.mean_y * mean_unit - ey;
+      return mx * mx + my * my;
+    };
     double best_d2 = kNone;
-    for (int dy = -k; dy <= k; ++dy) {
-      for (int dx = -k; dx <= k; ++dx) {
-        const MapCell& cell = map.cell(ix + dx, iy + dy);
-        if (cell.hits == 0) continue;
-        if (p_.free_cell_check && map.cell(ix + dx + fdx, iy + dy + fdy).hits != 0) continue;
-        const double mx = (ix + dx) * delta + cell.mean_dx - ex;
-        const double my = (iy + dy) * delta + cell.mean_dy - ey;
-        const double d2 = mx * mx + my * my;
-        if (d2 < best_d2) best_d2 = d2;
+    const int lx = ix & kMask, ly = iy & kMask;
+    if (!p_.free_cell_check && lx >= k && ly >= k && lx <= kMask - k && ly <= kMask - k) {
+      // Fast path: the whole window lies in one tile (about 9 beams in 10).
+      if (const GridMap::Tile* t = map.tile_of(ix, iy)) {
+        for (int dy = -k; dy <= k; ++dy) {
+          const MapCell* row = t->cells + ((ly + dy) << GridMap::kTileBits) + lx;
+          for (int dx = -k; dx <= k; ++dx) {
+            if (row[dx].hits == 0) continue;
+            best_d2 = std::min(best_d2, cell_d2(row[dx], ix + dx, iy + dy));
+          }
+        }
+      }
+    } else {
+      int fdx = 0, fdy = 0;
+      if (p_.free_cell_check) {
+        fdx = map.world_to_cell(lp.x + c * b.fx - s * b.fy) - ix;
+        fdy = map.world_to_cell(lp.y + s * b.fx + c * b.fy) - iy;
+      }
+      for (int dy = -k; dy <= k; ++dy) {
+        for (int dx = -k; dx <= k; ++dx) {
+          const MapCell& cell = map.cell(ix + dx, iy + dy);
+          if (cell.hits == 0) continue;
+          if (p_.free_cell_check && map.cell(ix + dx + fdx, iy + dy + fdy).hits != 0) continue;
+          best_d2 = std::min(best_d2, cell_d2(cell, ix + dx, iy + dy));
+        }
       }
     }
     if (best_d2 != kNone) {
-      out.score += std::exp(-best_d2 * inv_sigma);
+      out.score += score_exp(-best_d2 * inv_sigma);
       ++out.matched_beams;
       if (kLikelihood) out.log_likelihood -= best_d2 * inv_lsigma;
     } else if (kLikelihood) {

@@ -11,3 +11,4 @@ rbpf_add_test(trajectory_tree_test SOURCES trajectory_tree_test.cpp LIBS rbpf_co
 rbpf_add_test(occupancy_grid_test SOURCES occupancy_grid_test.cpp LIBS rbpf_core)
 rbpf_add_test(slam_config_test SOURCES slam_config_test.cpp LIBS rbpf_core)
 rbpf_add_test(particle_filter_test SOURCES particle_filter_test.cpp LIBS rbpf_core)
+rbpf_add_test(particle_budget_test SOURCES particle_budget_test.cpp LIBS rbpf_core)

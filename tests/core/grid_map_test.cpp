@@ -45,19 +45,19 @@ TEST(GridMapTest, EndpointHitsAndRunningMean) {
   m.add_endpoint(1.01, 0.52);
   const MapCell& c = m.cell(20, 10);
   EXPECT_EQ(1u, c.hits);
-  EXPECT_NEAR(0.01, c.mean_dx, 1e-6);
-  EXPECT_NEAR(0.02, c.mean_dy, 1e-6);
+  EXPECT_NEAR(0.01, m.mean_dx_m(c), 1e-6);
+  EXPECT_NEAR(0.02, m.mean_dy_m(c), 1e-6);
   // A second endpoint (0.99, 0.48) in the same cell: offsets (-0.01, -0.02);
   // the mean of the two offsets is (0, 0).
   m.add_endpoint(0.99, 0.48);
   EXPECT_EQ(2u, m.cell(20, 10).hits);
-  EXPECT_NEAR(0.0, m.cell(20, 10).mean_dx, 1e-6);
-  EXPECT_NEAR(0.0, m.cell(20, 10).mean_dy, 1e-6);
+  EXPECT_NEAR(0.0, m.mean_dx_m(m.cell(20, 10)), 1e-6);
+  EXPECT_NEAR(0.0, m.mean_dy_m(m.cell(20, 10)), 1e-6);
   // A third, (1.02, 0.51): mean offset ((0.01 - 0.01 + 0.02) / 3, (0.02 - 0.02 + 0.01) / 3).
   m.add_endpoint(1.02, 0.51);
   EXPECT_EQ(3u, m.cell(20, 10).hits);
-  EXPECT_NEAR(0.02 / 3, m.cell(20, 10).mean_dx, 1e-6);
-  EXPECT_NEAR(0.01 / 3, m.cell(20, 10).mean_dy, 1e-6);
+  EXPECT_NEAR(0.02 / 3, m.mean_dx_m(m.cell(20, 10)), 1e-6);
+  EXPECT_NEAR(0.01 / 3, m.mean_dy_m(m.cell(20, 10)), 1e-6);
   // Neighbours are untouched.
   EXPECT_EQ(0u, m.cell(21, 10).hits);
   EXPECT_EQ(0u, m.cell(20, 9).hits);
@@ -71,8 +71,8 @@ TEST(GridMapTest, MeanIsRelativeToTheCellCentreFarFromTheOrigin) {
   m.add_endpoint(1000.013, -999.988);
   const MapCell& c = m.cell(20000, -20000);
   EXPECT_EQ(1u, c.hits);
-  EXPECT_NEAR(0.013, c.mean_dx, 1e-6);
-  EXPECT_NEAR(0.012, c.mean_dy, 1e-6);
+  EXPECT_NEAR(0.013, m.mean_dx_m(c), 1e-6);
+  EXPECT_NEAR(0.012, m.mean_dy_m(c), 1e-6);
 }
 
 TEST(GridMapTest, ReadingOutsideGivesAnEmptyCell) {
@@ -86,8 +86,8 @@ TEST(GridMapTest, ReadingOutsideGivesAnEmptyCell) {
     for (int iy : {-100000, 0, 100000}) {
       const MapCell& c = m.cell(ix, iy);
       EXPECT_EQ(0u, c.hits);
-      EXPECT_EQ(0.0f, c.mean_dx);
-      EXPECT_EQ(0.0f, c.mean_dy);
+      EXPECT_EQ(0.0, m.mean_dx_m(c));
+      EXPECT_EQ(0.0, m.mean_dy_m(c));
     }
   // Inside the index (it grows with a margin) but in a tile never written.
   EXPECT_EQ(0u, m.cell(GridMap::kTileSize, 0).hits);
@@ -114,7 +114,7 @@ TEST(GridMapTest, GrowsIntoNegativeAndPositiveCoordinates) {
 TEST(GridMapTest, TileCount) {
   GridMap m(0.05);
   EXPECT_EQ(0u, m.tile_count());
-  EXPECT_EQ(12u * GridMap::kTileSize * GridMap::kTileSize, GridMap::tile_bytes());
+  EXPECT_EQ(6u * GridMap::kTileSize * GridMap::kTileSize, GridMap::tile_bytes());
   m.add_endpoint(0.0, 0.0);  // cell (0, 0): tile (0, 0)
   EXPECT_EQ(1u, m.tile_count());
   m.add_endpoint(1.55, 1.55);  // cell (31, 31): still tile (0, 0)
@@ -140,9 +140,9 @@ TEST(GridMapTest, CopyOnWrite) {
 
   copy.add_endpoint(0.01, 0.0);  // writes tile (0, 0) of the copy only
   EXPECT_EQ(1u, original.cell(0, 0).hits);
-  EXPECT_NEAR(0.0, original.cell(0, 0).mean_dx, 1e-7);
+  EXPECT_NEAR(0.0, original.mean_dx_m(original.cell(0, 0)), 1e-7);
   EXPECT_EQ(2u, copy.cell(0, 0).hits);
-  EXPECT_NEAR(0.005, copy.cell(0, 0).mean_dx, 1e-6);
+  EXPECT_NEAR(0.005, copy.mean_dx_m(copy.cell(0, 0)), 1e-6);
   EXPECT_EQ(before, tile_set(original));  // the original was not re-allocated
 
   const std::set<const GridMap::Tile*> after = tile_set(copy);

@@ -322,5 +322,66 @@ TEST(ParticleFilterTest, SameSeedSameRunOtherSeedOtherRun) {
   EXPECT_TRUE(differs);
 }
 
+
+TEST(ParticleFilterTest, ResampledChildrenShareTheTilesTheyDidNotChange) {
+  // The robot turns in place at the room's centre with a narrow (±0.3 rad)
+  // laser, so each update writes only the wall tiles in front of it and the
+  // tiles seen before stay as they were.
+  SlamConfig c = small_config();
+  c.particles = 12;
+  c.resample_threshold = 1.0;  // resample at every update
+  ParticleFilter f(c);
+  for (int k = 0; k < 20; ++k) {
+    LaserScan s;
+    s.timestamp_s = 10.0 + 0.1 * k;
+    s.odometry = {0.0, 0.0, normalize_angle(0.3 * k)};
+    s.start_angle_rad = -0.3;
+    s.angle_increment_rad = 0.01;
+    for (int i = 0; i <= 60; ++i)
+      s.ranges_m.push_back(static_cast<float>(
+          room_range(0.0, 0.0, s.odometry.theta + s.start_angle_rad + i * s.angle_increment_rad)));
+    f.process(s);
+  }
+  ASSERT_GT(f.stats().resamplings, 0u);
+  // Without sharing every particle would own all its tiles.
+  size_t owned_if_unshared = 0;
+  for (const Particle& p : f.particles()) owned_if_unshared += p.map.tile_count();
+  EXPECT_LT(f.memory().unique_tiles, owned_if_unshared / 2);
+  // And the count matches a direct de-duplication of the tile pointers.
+  std::set<const GridMap::Tile*> unique;
+  for (const Particle& p : f.particles()) {
+    const auto t = tiles_of(p.map);
+    unique.insert(t.begin(), t.end());
+  }
+  EXPECT_EQ(unique.size(), f.memory().unique_tiles);
+}
+
+TEST(ParticleFilterTest, TinyMemoryBudgetCapsTheParticlesAndTheRunFinishes) {
+  SlamConfig c = small_config();
+  c.particles = 40;
+  c.memory_budget_bytes = 1 << 20;  // 1 MiB: far less than 40 particles need here
+  ParticleFilter f(c);
+  const std::vector<LaserScan> scans = straight_run(26);
+  for (const LaserScan& s : scans) f.process(s);
+  const FilterStats& st = f.stats();
+  ASSERT_FALSE(st.particle_changes.empty());
+  EXPECT_EQ(40, st.particle_changes.front().from);
+  EXPECT_LT(st.particle_changes.front().to, 40);
+  EXPECT_LT(f.particles().size(), 40u);
+  EXPECT_GE(f.particles().size(), 1u);
+  // Still a full trajectory and a map with walls.
+  EXPECT_EQ(scans.size(), f.best_trajectory().size());
+  const MapImage map = f.best_map();
+  EXPECT_GT(std::count(map.cells.begin(), map.cells.end(), int8_t{100}), 100);
+}
+
+TEST(ParticleFilterTest, NoBudgetNoChanges) {
+  SlamConfig c = small_config();
+  ParticleFilter f(c);
+  for (const LaserScan& s : straight_run(26)) f.process(s);
+  EXPECT_TRUE(f.stats().particle_changes.empty());
+  EXPECT_EQ(static_cast<size_t>(c.particles), f.particles().size());
+}
+
 }  // namespace
 }  // namespace rbpf
