@@ -39,6 +39,7 @@ have passed (the N in progress is finished for all T, so its ratios exist).
 import argparse
 import csv
 import datetime
+import hashlib
 import json
 import os
 import platform
@@ -60,7 +61,7 @@ PHASES = ["motion", "matching", "weighting", "resampling", "map_update"]
 RUN_COLUMNS = [
     "dataset", "particles", "threads", "repeat", "order", "started_utc", "wall_s",
     "time_total_s", "time_updates_s"] + [f"time_{p}_s" for p in PHASES] + [
-    "updates", "update_ms_mean", "update_ms_max", "ms_per_particle_update",
+    "updates", "update_ms_mean", "update_ms_max", "particle_updates", "ms_per_particle_update",
     "particles_final", "threads_reported", "budget_capped", "particle_changes",
     "peak_rss_bytes", "filter_bytes", "trans_m_mean", "trans_m_std",
     "rot_deg_mean", "rot_deg_std", "relations_matched", "relations", "run_dir"]
@@ -171,11 +172,19 @@ def load_average():
         return "n/a"
 
 
+def binary_id(binary):
+    """(build time, short sha256) of the rbpf-slam binary."""
+    with open(binary, "rb") as f:
+        digest = hashlib.sha256(f.read()).hexdigest()[:12]
+    built = datetime.datetime.fromtimestamp(os.path.getmtime(binary), datetime.timezone.utc)
+    return built.strftime("%Y-%m-%d %H:%M:%S UTC"), digest
+
+
 def machine_info(binary):
     """What every figure and table is stamped with."""
     commit = git("rev-parse", "--short", "HEAD") or "unknown"
     dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
-    built = datetime.datetime.fromtimestamp(os.path.getmtime(binary), datetime.timezone.utc)
+    built, digest = binary_id(binary)
     return {
         "cpu": cpu_model(),
         "logical_cpus": os.cpu_count(),
@@ -186,7 +195,8 @@ def machine_info(binary):
         "commit_label": commit + (" + uncommitted changes" if dirty else ""),
         "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         "binary": os.path.relpath(binary, ROOT),
-        "binary_built": built.strftime("%Y-%m-%d %H:%M UTC"),
+        "binary_built": built,
+        "binary_sha256": digest,
         "load_start": load_average(),
     }
 
@@ -244,18 +254,29 @@ def run_eval(a, relations, run_dir):
         return json.load(f)
 
 
+def particle_updates(requested, updates, changes):
+    """Sum over updates of the particle count (updates x N unless the budget changed N)."""
+    total, n, prev = 0, requested, 0
+    for c in sorted(changes, key=lambda c: c["update"]):
+        total += n * (c["update"] - prev)
+        n, prev = c["to"], c["update"]
+    return total + n * (updates - prev)
+
+
 def run_row(name, particles, threads, repeat, order, started, wall, s, ev, run_dir):
     """Flattens one run's summary.json (+ eval JSON) into a runs.csv row."""
     t, f, mem = s["time_s"], s["filter"], s["memory"]
     changes = s.get("memory_budget", {}).get("particle_changes", [])
     updates = f["updates"]
+    p_updates = particle_updates(particles, updates, changes)
     row = {
         "dataset": name, "particles": particles, "threads": threads, "repeat": repeat,
         "order": order, "started_utc": started, "wall_s": wall,
         "time_total_s": t["total"], "time_updates_s": t["updates"],
         "updates": updates, "update_ms_mean": s["update_ms"]["mean"],
         "update_ms_max": s["update_ms"]["max"],
-        "ms_per_particle_update": t["updates"] * 1000 / (updates * particles) if updates else None,
+        "particle_updates": p_updates,
+        "ms_per_particle_update": t["updates"] * 1000 / p_updates if p_updates else None,
         "particles_final": f["particles_final"], "threads_reported": f["threads"],
         "budget_capped": bool(changes) or f["particles_final"] != particles,
         "particle_changes": len(changes),
@@ -327,14 +348,14 @@ def reduce_runs(rows, stat):
             vals = [r[key] for r in rs if r.get(key) is not None]
             return statistics.fmean(vals) if vals else None
 
-        updates = rs[0]["updates"]
+        updates, p_updates = rs[0]["updates"], rs[0]["particle_updates"]
         t_upd = red("time_updates_s")
         summary.append({
             "dataset": name, "particles": n, "threads": threads, "repeats": len(rs), "stat": stat,
             "updates": updates,
             "time_total_s": red("time_total_s"), "time_updates_s": t_upd,
             "update_ms": t_upd * 1000 / updates if updates else None,
-            "ms_per_particle_update": t_upd * 1000 / (updates * n) if updates else None,
+            "ms_per_particle_update": t_upd * 1000 / p_updates if p_updates else None,
             "peak_rss_bytes": max(r["peak_rss_bytes"] for r in rs),
             "filter_bytes": max(r["filter_bytes"] for r in rs),
             "particles_final": min(r["particles_final"] for r in rs),
@@ -393,6 +414,9 @@ def figure(plt, datasets, title, info, threads):
 
 def finish(fig, ax, name, ylabel):
     ax.set_title(name)
+    ns = sorted({x for line in ax.get_lines() for x in line.get_xdata()})
+    if 0 < len(ns) <= 12:
+        ax.set_xticks(ns)
     ax.set_xlabel("particles N")
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
@@ -475,7 +499,7 @@ def table_time(summary, name, ns, threads, key, unit, spd_key):
     head = ["N"] + [f"{t} thr. [{unit}]" for t in threads] + [f"speed-up {t} thr." for t in multi]
     lines = ["| " + " | ".join(head) + " |", "|" + "---:|" * len(head)]
     for n in ns:
-        cells = [str(n)]
+        cells = [n_cell(summary, name, n)]
         cells += [f2(getattr_or(lookup(summary, name, n, t), key)) for t in threads]
         cells += [f2(getattr_or(lookup(summary, name, n, t), spd_key), suffix="×") for t in multi]
         lines.append("| " + " | ".join(cells) + " |")
@@ -484,6 +508,16 @@ def table_time(summary, name, ns, threads, key, unit, spd_key):
 
 def getattr_or(s, key):
     return None if s is None else s.get(key)
+
+
+def n_cell(summary, name, n):
+    """'N', or 'N †' when the memory budget changed the particle count of some run."""
+    capped = any(s["budget_capped"] for s in summary if (s["dataset"], s["particles"]) == (name, n))
+    return f"{n} †" if capped else str(n)
+
+
+CAPPED_NOTE = ("† the memory budget changed the particle count during these runs (see Memory); "
+               "their times are for fewer particles than N.")
 
 
 def table_per_particle(summary, name, ns):
@@ -497,7 +531,7 @@ def table_per_particle(summary, name, ns):
         ours = s["ms_per_particle_update"]
         ratio = UPSTREAM_MS_PER_PARTICLE_UPDATE / ours if ours else None
         note = "" if name == UPSTREAM_DATASET else " (other log)"
-        lines.append(f"| {n} | {s['updates']} "
+        lines.append(f"| {n_cell(summary, name, n)} | {s['updates']} "
                      f"| {f2(s['time_updates_s'])} | {f2(ours, '.3f')} "
                      f"| ≈{UPSTREAM_MS_PER_PARTICLE_UPDATE} | {f2(ratio, '.1f', '×')}{note} |")
     return lines
@@ -507,7 +541,7 @@ def table_accuracy(summary, name, ns, threads):
     head = ["N"] + [f"{t} thr. trans. [m]" for t in threads] + [f"{t} thr. rot. [°]" for t in threads]
     lines = ["| " + " | ".join(head) + " |", "|" + "---:|" * len(head)]
     for n in ns:
-        cells = [str(n)]
+        cells = [n_cell(summary, name, n)]
         cells += [f2(getattr_or(lookup(summary, name, n, t), "trans_m_mean"), ".4f") for t in threads]
         cells += [f2(getattr_or(lookup(summary, name, n, t), "rot_deg_mean"), ".3f") for t in threads]
         lines.append("| " + " | ".join(cells) + " |")
@@ -535,7 +569,10 @@ def machine_lines(info, a, threads):
         f"- **Machine:** {info['cpu']}, {info['logical_cpus']} logical CPUs"
         + (f" ({info['usable_cpus']} usable)" if info["usable_cpus"] != info["logical_cpus"] else "")
         + f", {info['os']}",
-        f"- **Commit:** `{info['commit_label']}`; binary `{info['binary']}` built {info['binary_built']}",
+        f"- **Commit:** `{info['commit_label']}`; binary `{info['binary']}` built {info['binary_built']}, "
+        f"sha256 `{info['binary_sha256']}`"
+        + (" — **WARNING: the binary changed during the benchmark; the runs mix builds**"
+           if info.get("binary_changed") else ""),
         f"- **Date:** {info['date']}; load average (1/5/15 min) at start {info['load_start']}, "
         f"at end {info['load_end']}",
         f"- **Threads:** {', '.join(map(str, threads))}; seed {a.seed}; repeats {a.repeats} "
@@ -582,7 +619,8 @@ def write_docs(a, info, summary, logs, threads, png_paths, command):
                   *table_time(summary, name, ns, threads, "time_updates_s", "s", "speedup_updates"),
                   "",
                   "### Time per particle per update, 1 thread", "",
-                  f"Ours = `time_s.updates` × 1000 / (updates × N). The upstream figure "
+                  "Ours = `time_s.updates` × 1000 / (sum over updates of the particle count, = "
+                  "updates × N unless the memory budget changed N). The upstream figure "
                   f"(≈{UPSTREAM_MS_PER_PARTICLE_UPDATE} ms per particle per update) is **upstream "
                   f"GMapping's, on the {UPSTREAM_DATASET} log on this project's machine, as given in "
                   "the benchmark issue — not measured by this tool**.", "",
@@ -591,11 +629,15 @@ def write_docs(a, info, summary, logs, threads, png_paths, command):
             lines += ["### Accuracy of the same runs (mean error over relations)", "",
                       *table_accuracy(summary, name, ns, threads), ""]
         lines += ["### Memory", "", *table_memory(summary, name, ns, threads), ""]
+        if any(s["budget_capped"] for s in summary if s["dataset"] == name):
+            lines += [CAPPED_NOTE, ""]
     titles = ["(a) Time per update vs N", "(b) Speed-up vs N per thread count (cf. the paper's Fig. 4)",
               "(c) Peak RSS vs N"]
     lines += ["## Figures", ""]
+    fig_stamp = (f"Machine: {info['cpu']}, {info['logical_cpus']} logical CPUs; commit "
+                 f"`{info['commit_label']}`; threads {', '.join(map(str, threads))}; {info['date']}.")
     for title, link in zip(titles, links):
-        lines += [f"### {title}", "", f"![{title}]({link})", "", *stamp_lines, ""]
+        lines += [f"### {title}", "", f"![{title}]({link})", "", fig_stamp, ""]
     lines += ["Raw data: `runs.csv` (every run) and `summary.csv` (repeats reduced) in "
               f"`{os.path.relpath(os.path.abspath(a.out_dir), ROOT)}/`.", ""]
     with open(a.docs, "w") as f:
@@ -644,6 +686,9 @@ def main():
              f"repeats {a.repeats} ({a.stat})")
     rows = run_all(a, logs)
     info["load_end"] = load_average()
+    info["binary_changed"] = binary_id(a.bin) != (info["binary_built"], info["binary_sha256"])
+    if info["binary_changed"]:
+        progress("WARNING: the rbpf-slam binary changed during the benchmark; runs mix builds")
     summary = reduce_runs(rows, a.stat)
     write_csv(os.path.join(a.out_dir, "runs.csv"), RUN_COLUMNS, rows)
     write_csv(os.path.join(a.out_dir, "summary.csv"), SUMMARY_COLUMNS, summary)
