@@ -69,7 +69,7 @@ SUMMARY_COLUMNS = [
     "dataset", "particles", "threads", "repeats", "stat", "updates", "time_total_s",
     "time_updates_s", "update_ms", "ms_per_particle_update", "speedup_total",
     "speedup_updates", "peak_rss_bytes", "filter_bytes", "particles_final",
-    "budget_capped", "trans_m_mean", "rot_deg_mean"]
+    "budget_capped", "trans_m_mean", "rot_deg_mean"] + [f"time_{p}_s" for p in PHASES]
 
 
 # ---------------------------------------------------------------- arguments
@@ -172,6 +172,15 @@ def load_average():
         return "n/a"
 
 
+def busy_note(load, cpus):
+    """A warning when the 1-minute load says other work shared the CPUs."""
+    try:
+        busy = float(load.split()[0]) >= 0.5 * (cpus or 1)
+    except (ValueError, IndexError):
+        return ""
+    return " (**busy machine: other work was running, timings are noisy**)" if busy else ""
+
+
 def binary_id(binary):
     """(build time, short sha256) of the rbpf-slam binary."""
     with open(binary, "rb") as f:
@@ -198,6 +207,8 @@ def machine_info(binary):
         "binary_built": built,
         "binary_sha256": digest,
         "load_start": load_average(),
+        "omp_env": " ".join(f"{k}={v}" for k, v in sorted(os.environ.items())
+                            if k.startswith(("OMP_", "GOMP_"))) or "none set",
     }
 
 
@@ -361,14 +372,14 @@ def reduce_runs(rows, stat):
             "particles_final": min(r["particles_final"] for r in rs),
             "budget_capped": any(r["budget_capped"] for r in rs),
             "trans_m_mean": mean("trans_m_mean"), "rot_deg_mean": mean("rot_deg_mean"),
+            **{f"time_{p}_s": red(f"time_{p}_s") for p in PHASES},
         })
     base = {(s["dataset"], s["particles"]): s for s in summary if s["threads"] == 1}
     for s in summary:
         b = base.get((s["dataset"], s["particles"]))
         s["speedup_total"] = b["time_total_s"] / s["time_total_s"] if b else None
         s["speedup_updates"] = b["time_updates_s"] / s["time_updates_s"] if b else None
-    summary.sort(key=lambda s: (s["dataset"], s["particles"], s["threads"]))
-    return summary
+    return summary  # in run order: dataset, N, T
 
 
 def write_csv(path, columns, rows):
@@ -412,15 +423,16 @@ def figure(plt, datasets, title, info, threads):
     return fig, axes[0]
 
 
-def finish(fig, ax, name, ylabel):
+def finish(fig, ax, name, ylabel, summary):
     ax.set_title(name)
-    ns = sorted({x for line in ax.get_lines() for x in line.get_xdata()})
+    ns = sorted({s["particles"] for s in summary if s["dataset"] == name})
     if 0 < len(ns) <= 12:
         ax.set_xticks(ns)
     ax.set_xlabel("particles N")
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
 
 
@@ -430,7 +442,7 @@ def plot_time_per_update(plt, summary, datasets, threads, info, path):
         for t in threads:
             ax.plot(*series(summary, name, t, "update_ms"), "o-", label=f"{t} thread{'s' * (t > 1)}")
         ax.set_ylim(bottom=0)
-        finish(fig, ax, name, "ms per update (time_s.updates / updates)")
+        finish(fig, ax, name, "ms per update (time_s.updates / updates)", summary)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -448,8 +460,8 @@ def plot_speedup(plt, summary, datasets, threads, info, path):
                     label=f"{t} threads, updates only")
             ax.axhline(t, color=c, linestyle=":", linewidth=1, label=f"ideal {t}x")
         ax.axhline(1, color="0.5", linewidth=1)
-        ax.set_ylim(bottom=0)
-        finish(fig, ax, name, "speed-up")
+        ax.set_ylim(0, max(ax.get_ylim()[1], max(threads) * 1.1))
+        finish(fig, ax, name, "speed-up", summary)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -463,7 +475,7 @@ def plot_peak_rss(plt, summary, datasets, threads, info, path):
         x, y = series(summary, name, threads[0], "filter_bytes")
         ax.plot(x, [v / 2**20 for v in y], "k^--", label="counted filter memory (filter_bytes)")
         ax.set_ylim(bottom=0)
-        finish(fig, ax, name, "MiB")
+        finish(fig, ax, name, "MiB", summary)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -537,6 +549,19 @@ def table_per_particle(summary, name, ns):
     return lines
 
 
+def table_phases(summary, name, ns, threads):
+    """Where the whole-run time goes, per N and T (each column reduced over repeats)."""
+    lines = ["| N | threads | total [s] | " + " | ".join(f"{p} [s]" for p in PHASES) + " |",
+             "|---:|---:|---:|" + "---:|" * len(PHASES)]
+    for n in ns:
+        for t in threads:
+            s = lookup(summary, name, n, t)
+            if s is not None:
+                lines.append(f"| {n_cell(summary, name, n)} | {t} | {f2(s['time_total_s'])} | "
+                             + " | ".join(f2(s[f"time_{p}_s"], ".3f") for p in PHASES) + " |")
+    return lines
+
+
 def table_accuracy(summary, name, ns, threads):
     head = ["N"] + [f"{t} thr. trans. [m]" for t in threads] + [f"{t} thr. rot. [°]" for t in threads]
     lines = ["| " + " | ".join(head) + " |", "|" + "---:|" * len(head)]
@@ -574,8 +599,9 @@ def machine_lines(info, a, threads):
         + (" — **WARNING: the binary changed during the benchmark; the runs mix builds**"
            if info.get("binary_changed") else ""),
         f"- **Date:** {info['date']}; load average (1/5/15 min) at start {info['load_start']}, "
-        f"at end {info['load_end']}",
-        f"- **Threads:** {', '.join(map(str, threads))}; seed {a.seed}; repeats {a.repeats} "
+        f"at end {info['load_end']}" + busy_note(info["load_start"], info["logical_cpus"]),
+        f"- **Threads:** {', '.join(map(str, threads))} (OpenMP environment: {info['omp_env']}); "
+        f"seed {a.seed}; repeats {a.repeats} "
         f"(times are the **{a.stat}** over repeats)"
         + (f"; memory budget {a.memory_budget}" if a.memory_budget else "; no memory budget"),
     ]
@@ -618,6 +644,8 @@ def write_docs(a, info, summary, logs, threads, png_paths, command):
                   "### Time in filter updates (`time_s.updates`) and speed-up", "",
                   *table_time(summary, name, ns, threads, "time_updates_s", "s", "speedup_updates"),
                   "",
+                  "### Time per phase (`time_s.*`)", "",
+                  *table_phases(summary, name, ns, threads), "",
                   "### Time per particle per update, 1 thread", "",
                   "Ours = `time_s.updates` × 1000 / (sum over updates of the particle count, = "
                   "updates × N unless the memory budget changed N). The upstream figure "
