@@ -1,5 +1,6 @@
 # The `rbpf-slam` command: map, eval, simulate.
 add_library(rbpf_app_support STATIC
+  board_profile.cpp
   byte_size.cpp
   config_fields.cpp
   progress.cpp
@@ -7,6 +8,10 @@ add_library(rbpf_app_support STATIC
 )
 target_include_directories(rbpf_app_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rbpf_app_support PUBLIC rbpf_core nlohmann_json::nlohmann_json)
+# The last place `--board NAME` looks for board/NAME.json: this source tree,
+# for a binary run from its build directory (see find_board_dir()).
+set_source_files_properties(board_profile.cpp PROPERTIES
+  COMPILE_DEFINITIONS RBPF_SOURCE_BOARD_DIR="${PROJECT_SOURCE_DIR}/board")
 
 add_executable(rbpf-slam
   main.cpp

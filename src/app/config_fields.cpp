@@ -30,6 +30,7 @@ const std::vector<Field>& fields() {
       {"linear_update_m", &SlamConfig::linear_update_m, "update after this much travel [m]"},
       {"angular_update_rad", &SlamConfig::angular_update_rad, "update after this much turn [rad]"},
       {"temporal_update_s", &SlamConfig::temporal_update_s, "update after this time, < 0 off [s]"},
+      {"max_odometry_jump_m", &SlamConfig::max_odometry_jump_m, "larger steps are discontinuities [m]"},
       {"srr", &SlamConfig::srr, "odometry: translation noise from translation"},
       {"srt", &SlamConfig::srt, "odometry: rotation noise from translation"},
       {"str", &SlamConfig::str, "odometry: translation noise from rotation"},

@@ -31,9 +31,22 @@ int resolve_threads(int requested) {
 #endif
 }
 
+bool finite_pose(const Pose2& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
 size_t scan_bytes(const LaserScan& s) {
   return sizeof(LaserScan) + s.ranges_m.capacity() * sizeof(float) + 32;  // + control block
 }
+
+// A parallel region costs a few microseconds to start, and on a loaded
+// machine a thread that was descheduled makes the others wait for it. Steps
+// whose work per particle is tiny run in parallel only when there are enough
+// particles to pay for that: sampling a pose takes ~50 ns, copying a particle
+// or writing a scan into its map a few microseconds; matching (~1 ms) always.
+// Results do not depend on it: each particle's work is the same either way.
+constexpr int kParallelMotionMin = 512;
+constexpr int kParallelCopyMin = 64;
 
 // Random stream ids: particles use their index; filter-wide draws use this.
 constexpr uint64_t kResamplingStream = ~0ull;
@@ -63,44 +76,70 @@ ParticleFilter::ParticleFilter(const SlamConfig& config)
       budget_(config.memory_budget_bytes, config.particles),
       target_particles_(config.particles) {}
 
-bool ParticleFilter::process(const LaserScan& scan) {
+bool ParticleFilter::process(const LaserScan& input) {
   const Clock::time_point t0 = Clock::now();
+  if (!std::isfinite(input.timestamp_s) || !finite_pose(input.odometry) ||
+      !finite_pose(input.laser_offset) || !std::isfinite(input.start_angle_rad) ||
+      !std::isfinite(input.angle_increment_rad)) {
+    ++stats_.rejected_invalid;
+    return false;
+  }
+  if (initialised_ && input.timestamp_s < scans_.back().timestamp_s) {
+    ++stats_.rejected_time_backwards;
+    return false;
+  }
   ++stats_.scans;
+  // The filter works in continuous odometry: raw odometry composed with the
+  // correction of every jump seen so far.
+  Pose2 odometry = compose(odometry_correction_, input.odometry);
+  if (initialised_ && std::hypot(odometry.x - last_odometry_.x, odometry.y - last_odometry_.y) >
+                          config_.max_odometry_jump_m) {
+    // Not a motion but a discontinuity (odometry reset, log splice): take it
+    // as no motion at all.
+    ++stats_.odometry_jumps;
+    odometry_correction_ = compose(last_odometry_, inverse(input.odometry));
+    odometry = last_odometry_;
+  }
+  auto keep = [&] {  // the scan as the trajectory tree keeps it
+    auto copy = std::make_shared<LaserScan>(input);
+    copy->odometry = odometry;
+    kept_scan_bytes_ += scan_bytes(*copy);
+    return std::shared_ptr<const LaserScan>(std::move(copy));
+  };
+
   if (!initialised_) {
-    auto shared = std::make_shared<const LaserScan>(scan);
-    kept_scan_bytes_ += scan_bytes(scan);
-    initialise(shared, make_scan_points(scan, config_));
-    scans_.push_back({scan.timestamp_s, scan.odometry, update_});
+    const auto shared = keep();
+    initialise(shared, make_scan_points(*shared, config_));
+    scans_.push_back({input.timestamp_s, odometry, update_});
     stats_.total_update_s += seconds_since(t0);
     return true;
   }
 
-  if (config_.sample_every_scan) sample_motion(last_odometry_, scan.odometry);
-  const Pose2 step = between(last_odometry_, scan.odometry);
+  if (config_.sample_every_scan) sample_motion(last_odometry_, odometry);
+  const Pose2 step = between(last_odometry_, odometry);
   linear_since_update_m_ += std::hypot(step.x, step.y);
   angular_since_update_rad_ += std::fabs(step.theta);
-  last_odometry_ = scan.odometry;
+  last_odometry_ = odometry;
 
-  if (!update_due(scan)) {
-    scans_.push_back({scan.timestamp_s, scan.odometry, update_});
+  if (!update_due(input)) {
+    scans_.push_back({input.timestamp_s, odometry, update_});
     return false;
   }
 
-  if (!config_.sample_every_scan) sample_motion(update_odometry_, scan.odometry);
-  update_odometry_ = scan.odometry;
+  if (!config_.sample_every_scan) sample_motion(update_odometry_, odometry);
+  update_odometry_ = odometry;
   ++update_;
-  auto shared = std::make_shared<const LaserScan>(scan);
-  kept_scan_bytes_ += scan_bytes(scan);
-  const ScanPoints points = make_scan_points(scan, config_);
+  const auto shared = keep();
+  const ScanPoints points = make_scan_points(*shared, config_);
   match_and_weigh(points);
   resample_if_needed(shared);
   integrate(points);
 
   linear_since_update_m_ = 0.0;
   angular_since_update_rad_ = 0.0;
-  last_update_time_s_ = scan.timestamp_s;
+  last_update_time_s_ = input.timestamp_s;
   ++stats_.updates;
-  scans_.push_back({scan.timestamp_s, scan.odometry, update_});
+  scans_.push_back({input.timestamp_s, odometry, update_});
   account_memory();
   const double dt = seconds_since(t0);
   stats_.total_update_s += dt;
@@ -137,7 +176,7 @@ void ParticleFilter::sample_motion(const Pose2& odom_from, const Pose2& odom_to)
   const Clock::time_point t0 = Clock::now();
   const int n = static_cast<int>(particles_.size());
   const uint64_t step = stats_.scans;
-#pragma omp parallel for num_threads(threads_) schedule(static)
+#pragma omp parallel for num_threads(threads_) schedule(static) if (n >= kParallelMotionMin)
   for (int i = 0; i < n; ++i) {
     RandomStream rng(config_.seed, static_cast<uint64_t>(i), step);
     Particle& p = particles_[static_cast<size_t>(i)];
@@ -214,7 +253,7 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   const std::vector<int> picked = low_variance_resample(w, count, rng.uniform());
   std::vector<Particle> next(static_cast<size_t>(count),
                              Particle(config_.delta_m, tile_memory_.get()));
-#pragma omp parallel for num_threads(threads_) schedule(static)
+#pragma omp parallel for num_threads(threads_) schedule(static) if (count >= kParallelCopyMin)
   for (int i = 0; i < count; ++i) {
     Particle& p = next[static_cast<size_t>(i)];
     p = particles_[static_cast<size_t>(picked[static_cast<size_t>(i)])];
@@ -232,7 +271,7 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
 void ParticleFilter::integrate(const ScanPoints& points) {
   const Clock::time_point t0 = Clock::now();
   const int n = static_cast<int>(particles_.size());
-#pragma omp parallel for num_threads(threads_) schedule(static)
+#pragma omp parallel for num_threads(threads_) schedule(static) if (n >= kParallelCopyMin)
   for (int i = 0; i < n; ++i) {
     Particle& p = particles_[static_cast<size_t>(i)];
     const Pose2 lp = compose(p.pose, points.laser_offset);

@@ -68,7 +68,10 @@ struct MemorySample {
 };
 
 struct FilterStats {
-  size_t scans = 0;        // scans given to process()
+  size_t scans = 0;        // scans accepted by process()
+  size_t rejected_invalid = 0;         // non-finite time, odometry or angles: dropped
+  size_t rejected_time_backwards = 0;  // earlier than the previous scan: dropped
+  size_t odometry_jumps = 0;           // odometry moved > max_odometry_jump_m between scans
   size_t updates = 0;      // filter updates (the first scan included)
   size_t resamplings = 0;
   size_t unmatched = 0;    // particle updates where the score stayed <= minimum_score
@@ -99,8 +102,13 @@ class ParticleFilter {
   // `config` must be valid (SlamConfig::validate() returned no error).
   explicit ParticleFilter(const SlamConfig& config);
 
-  // Feeds one scan; returns true when it caused a filter update.
-  bool process(const LaserScan& scan);
+  // Feeds one scan; returns true when it caused a filter update. A scan with
+  // a non-finite time, odometry or angle, or one older than the previous scan,
+  // is dropped and counted (stats()). An odometry jump larger than
+  // max_odometry_jump_m is taken as a discontinuity: counted, and the
+  // particles are not moved by it. Beams are classified by make_scan_points:
+  // a scan of only invalid readings leaves the particles at their prior.
+  bool process(const LaserScan& input);
 
   const std::vector<Particle>& particles() const { return particles_; }
   // The particle with the highest lineage likelihood (GMapping's best particle).
@@ -154,6 +162,7 @@ class ParticleFilter {
   bool initialised_ = false;
   Pose2 last_odometry_;    // odometry of the previous scan
   Pose2 update_odometry_;  // odometry at the last update
+  Pose2 odometry_correction_;  // continuous odometry = correction ⊕ raw odometry
   double linear_since_update_m_ = 0.0;
   double angular_since_update_rad_ = 0.0;
   double last_update_time_s_ = 0.0;

@@ -35,6 +35,8 @@ std::vector<std::string> SlamConfig::validate() const {
           angular_update_rad);
   require(e, std::isfinite(temporal_update_s), "temporal_update_s", "finite (< 0 disables it)",
           temporal_update_s);
+  require(e, finite_positive(max_odometry_jump_m), "max_odometry_jump_m", "> 0",
+          max_odometry_jump_m);
   require(e, finite_non_negative(srr), "srr", ">= 0", srr);
   require(e, finite_non_negative(srt), "srt", ">= 0", srt);
   require(e, finite_non_negative(str), "str", ">= 0", str);

@@ -27,6 +27,7 @@ struct SlamConfig {
   double linear_update_m = 1.0;
   double angular_update_rad = 0.5;
   double temporal_update_s = -1.0;  // < 0: off
+  double max_odometry_jump_m = 5.0; // a larger step between scans is a discontinuity
 
   // --- odometry motion model p(x_t | x_{t-1}, u_t) -----------------------------
   double srr = 0.1;  // translation noise from translation

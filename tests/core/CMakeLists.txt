@@ -12,3 +12,4 @@ rbpf_add_test(occupancy_grid_test SOURCES occupancy_grid_test.cpp LIBS rbpf_core
 rbpf_add_test(slam_config_test SOURCES slam_config_test.cpp LIBS rbpf_core)
 rbpf_add_test(particle_filter_test SOURCES particle_filter_test.cpp LIBS rbpf_core)
 rbpf_add_test(particle_budget_test SOURCES particle_budget_test.cpp LIBS rbpf_core)
+rbpf_add_test(filter_limits_test SOURCES filter_limits_test.cpp LIBS rbpf_core)

@@ -17,44 +17,14 @@
 #include "core/laser_scan.h"
 #include "core/pose.h"
 #include "core/slam_config.h"
+#include "room_world.h"
 
 namespace rbpf {
 namespace {
 
-constexpr double kHalfRoom = 5.0;
-
-// Distance from (x, y) along angle a to the room's walls (the point is inside).
-double room_range(double x, double y, double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  double r = std::numeric_limits<double>::infinity();
-  if (c > 1e-12) r = std::min(r, (kHalfRoom - x) / c);
-  if (c < -1e-12) r = std::min(r, (-kHalfRoom - x) / c);
-  if (s > 1e-12) r = std::min(r, (kHalfRoom - y) / s);
-  if (s < -1e-12) r = std::min(r, (-kHalfRoom - y) / s);
-  return r;
-}
-
-// A full-circle scan of `beams` beams (360: one per degree), starting behind
-// the robot, taken at `pose`, which is also its odometry.
-LaserScan room_scan(const Pose2& pose, double timestamp_s, int beams = 360) {
-  LaserScan s;
-  s.timestamp_s = timestamp_s;
-  s.odometry = pose;
-  s.start_angle_rad = -kPi;
-  s.angle_increment_rad = 2 * kPi / beams;
-  for (int i = 0; i < beams; ++i)
-    s.ranges_m.push_back(static_cast<float>(
-        room_range(pose.x, pose.y, pose.theta + s.start_angle_rad + i * s.angle_increment_rad)));
-  return s;
-}
-
-// `n` scans driving along +x from (-3, -1) at `step` metres per scan, 0.1 s apart.
-std::vector<LaserScan> straight_run(int n, double step = 0.2, int beams = 360) {
-  std::vector<LaserScan> scans;
-  for (int k = 0; k < n; ++k)
-    scans.push_back(room_scan({-3.0 + step * k, -1.0, 0.0}, 10.0 + 0.1 * k, beams));
-  return scans;
-}
+using test::room_range;
+using test::room_scan;
+using test::straight_run;
 
 SlamConfig small_config() {
   SlamConfig c;
@@ -298,6 +268,24 @@ TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResult) {
     EXPECT_EQ(reference.map.origin_y_m, r.map.origin_y_m);
     EXPECT_TRUE(reference.map.cells == r.map.cells);
     EXPECT_EQ(reference.resamplings, r.resamplings);
+  }
+}
+
+TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResultWithManyParticles) {
+  // 600 particles: above the sizes where motion sampling, particle copies and
+  // map writes also run in parallel (particle_filter.cpp, kParallel*Min).
+  SlamConfig c = small_config();
+  c.particles = 600;
+  c.resample_threshold = 1.0;
+  c.threads = 1;
+  const RunResult reference = run(c, 11);
+  ASSERT_GT(reference.resamplings, 0u);
+  for (int threads : {2, 3, 8}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads");
+    c.threads = threads;
+    const RunResult r = run(c, 11);
+    expect_same_trajectory(reference.trajectory, r.trajectory);
+    EXPECT_TRUE(reference.map.cells == r.map.cells);
   }
 }
 

@@ -1,0 +1,97 @@
+// The filter's documented behaviour on input that is wrong or extreme: each
+// case has a defined result, never a crash (see ParticleFilter::process).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/particle_filter.h"
+#include "room_world.h"
+
+namespace rbpf {
+namespace {
+
+using test::room_scan;
+using test::straight_run;
+
+SlamConfig config() {
+  SlamConfig c;
+  c.particles = 6;
+  c.threads = 1;
+  c.seed = 3;
+  c.max_range_m = 20.0;
+  c.linear_update_m = 0.99;
+  return c;
+}
+
+TEST(FilterLimitsTest, ScanOlderThanThePreviousIsDroppedAndCounted) {
+  ParticleFilter f(config());
+  std::vector<LaserScan> scans = straight_run(6);
+  scans[3].timestamp_s = scans[1].timestamp_s - 1.0;  // time goes backwards
+  for (const LaserScan& s : scans) f.process(s);
+  EXPECT_EQ(1u, f.stats().rejected_time_backwards);
+  EXPECT_EQ(5u, f.stats().scans);
+  const auto t = f.best_trajectory();
+  ASSERT_EQ(5u, t.size());
+  for (size_t i = 1; i < t.size(); ++i) EXPECT_GT(t[i].timestamp_s, t[i - 1].timestamp_s);
+}
+
+TEST(FilterLimitsTest, NonFiniteTimeOrOdometryIsDroppedAndCounted) {
+  ParticleFilter f(config());
+  std::vector<LaserScan> scans = straight_run(5);
+  scans[1].odometry.x = std::numeric_limits<double>::quiet_NaN();
+  scans[2].timestamp_s = std::numeric_limits<double>::infinity();
+  scans[3].angle_increment_rad = std::numeric_limits<double>::quiet_NaN();
+  for (const LaserScan& s : scans) f.process(s);
+  EXPECT_EQ(3u, f.stats().rejected_invalid);
+  EXPECT_EQ(2u, f.best_trajectory().size());
+}
+
+TEST(FilterLimitsTest, OdometryJumpIsADiscontinuityNotAMotion) {
+  // The odometry is reset by +100 m in x halfway: the robot did not move.
+  ParticleFilter f(config());
+  std::vector<LaserScan> scans = straight_run(16);
+  for (size_t k = 8; k < scans.size(); ++k) scans[k].odometry.x += 100.0;
+  for (const LaserScan& s : scans) f.process(s);
+  EXPECT_EQ(1u, f.stats().odometry_jumps);
+  const auto t = f.best_trajectory();
+  ASSERT_EQ(16u, t.size());
+  for (size_t i = 1; i < t.size(); ++i)  // no jump in the path: steps of ~0.2 m or less
+    EXPECT_LT(std::hypot(t[i].pose.x - t[i - 1].pose.x, t[i].pose.y - t[i - 1].pose.y), 0.35)
+        << i;
+}
+
+TEST(FilterLimitsTest, HugeScanOfAHundredThousandBeams) {
+  ParticleFilter f(config());
+  for (int k = 0; k < 6; ++k) f.process(room_scan({-3.0 + 0.2 * k, -1.0, 0.0}, 10.0 + k, 100000));
+  EXPECT_EQ(2u, f.stats().updates);  // the first scan and one at 1 m
+  const MapImage m = f.best_map();
+  EXPECT_GT(std::count(m.cells.begin(), m.cells.end(), int8_t{100}), 500);
+}
+
+TEST(FilterLimitsTest, ScanOfOnlyInvalidReadingsKeepsThePrior) {
+  ParticleFilter f(config());
+  for (int k = 0; k < 11; ++k) {
+    LaserScan s = room_scan({-3.0 + 0.2 * k, -1.0, 0.0}, 10.0 + k);
+    for (size_t i = 0; i < s.ranges_m.size(); ++i)
+      s.ranges_m[i] = (i % 2) ? std::numeric_limits<float>::quiet_NaN() : -1.0f;
+    f.process(s);
+  }
+  EXPECT_EQ(3u, f.stats().updates);
+  EXPECT_EQ(2u * 6u, f.stats().unmatched);  // every particle at both later updates
+  EXPECT_EQ(11u, f.best_trajectory().size());
+  const MapImage m = f.best_map();  // nothing seen: no occupied cell
+  EXPECT_EQ(0, std::count(m.cells.begin(), m.cells.end(), int8_t{100}));
+}
+
+TEST(FilterLimitsTest, NoScanAtAllGivesAnEmptyResult) {
+  ParticleFilter f(config());
+  EXPECT_TRUE(f.best_trajectory().empty());
+  const MapImage m = f.best_map();
+  EXPECT_EQ(0, m.width);
+  EXPECT_TRUE(m.cells.empty());
+}
+
+}  // namespace
+}  // namespace rbpf
