@@ -62,7 +62,7 @@ nlohmann::json summary_json(const MapArgs& a, const SlamConfig& c, const Particl
                 {"odometry_lines", rs.odometry}};
   if (!rs.stream_error.empty()) j["scans"]["stream_error"] = rs.stream_error;
   j["scans"]["rejected_invalid"] = s.rejected_invalid;
-  j["scans"]["rejected_time_backwards"] = s.rejected_time_backwards;
+  j["scans"]["time_backwards"] = s.time_backwards;
   j["scans"]["odometry_jumps"] = s.odometry_jumps;
   j["filter"] = {{"updates", s.updates},         {"resamplings", s.resamplings},
                  {"unmatched", s.unmatched},     {"last_neff", s.last_neff},

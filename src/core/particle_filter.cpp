@@ -84,10 +84,10 @@ bool ParticleFilter::process(const LaserScan& input) {
     ++stats_.rejected_invalid;
     return false;
   }
-  if (initialised_ && input.timestamp_s < scans_.back().timestamp_s) {
-    ++stats_.rejected_time_backwards;
-    return false;
-  }
+  // Logs of real robots carry timestamp jitter (Intel's go back by up to
+  // 0.9 s): a scan older than the previous one is counted and processed in
+  // arrival order; only the temporal update policy looks at time.
+  if (initialised_ && input.timestamp_s < scans_.back().timestamp_s) ++stats_.time_backwards;
   ++stats_.scans;
   // The filter works in continuous odometry: raw odometry composed with the
   // correction of every jump seen so far.

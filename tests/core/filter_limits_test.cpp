@@ -25,16 +25,18 @@ SlamConfig config() {
   return c;
 }
 
-TEST(FilterLimitsTest, ScanOlderThanThePreviousIsDroppedAndCounted) {
+TEST(FilterLimitsTest, ScanOlderThanThePreviousIsCountedAndUsed) {
+  // Real logs have timestamp jitter; the scan is still data.
   ParticleFilter f(config());
   std::vector<LaserScan> scans = straight_run(6);
   scans[3].timestamp_s = scans[1].timestamp_s - 1.0;  // time goes backwards
   for (const LaserScan& s : scans) f.process(s);
-  EXPECT_EQ(1u, f.stats().rejected_time_backwards);
-  EXPECT_EQ(5u, f.stats().scans);
+  EXPECT_EQ(1u, f.stats().time_backwards);
+  EXPECT_EQ(6u, f.stats().scans);
   const auto t = f.best_trajectory();
-  ASSERT_EQ(5u, t.size());
-  for (size_t i = 1; i < t.size(); ++i) EXPECT_GT(t[i].timestamp_s, t[i - 1].timestamp_s);
+  ASSERT_EQ(6u, t.size());
+  EXPECT_EQ(scans[3].timestamp_s, t[3].timestamp_s);  // in arrival order, its own time
+  EXPECT_NEAR(scans[3].odometry.x, t[3].pose.x, 0.05);
 }
 
 TEST(FilterLimitsTest, NonFiniteTimeOrOdometryIsDroppedAndCounted) {
