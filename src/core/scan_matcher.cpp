@@ -102,17 +102,24 @@ MatchResult ScanMatcher::match(const GridMap& map, const Pose2& initial,
   double best_score = -1.0;
   double lstep = p_.lstep_m, astep = p_.astep_rad;
   int refinements = 0;
+  int came_by = -1;  // the move that led to `current` at this step size, or -1
   do {
     if (best_score >= current_score) {  // no neighbour improved: refine the steps
       ++refinements;
       lstep *= 0.5;
       astep *= 0.5;
+      came_by = -1;
     }
     best_score = current_score;
     Pose2 best_neighbour = current;
+    int best_move = -1;
     const Pose2 moves[6] = {{lstep, 0, 0}, {-lstep, 0, 0}, {0, -lstep, 0},
                             {0, lstep, 0}, {0, 0, astep},  {0, 0, -astep}};
-    for (const Pose2& m : moves) {
+    for (int i = 0; i < 6; ++i) {
+      // The reverse of the last move leads back to a pose that scored lower
+      // than `current`: it cannot win, so it is not scored again.
+      if (came_by >= 0 && i == (came_by ^ 1)) continue;
+      const Pose2& m = moves[i];
       // Steps are taken in the map frame, as in GMapping.
       const Pose2 candidate{current.x + m.x, current.y + m.y, current.theta + m.theta};
       const double sc = score(map, candidate, scan);
@@ -120,9 +127,11 @@ MatchResult ScanMatcher::match(const GridMap& map, const Pose2& initial,
       if (sc > current_score) {
         current_score = sc;
         best_neighbour = candidate;
+        best_move = i;
       }
     }
     current = best_neighbour;
+    came_by = best_move;
   } while (current_score > best_score || refinements < p_.iterations);
   r.pose = {current.x, current.y, normalize_angle(current.theta)};
   r.score = best_score;

@@ -285,9 +285,10 @@ void expect_recovers(const Pose2& start) {
   // The result reports its own score, which beats the start.
   EXPECT_DOUBLE_EQ(m.score(map, r.pose, scan), r.score);
   EXPECT_GT(r.score, m.score(map, start, scan));
-  // One evaluation of the start, then six neighbours per round.
-  EXPECT_EQ(1, r.evaluations % 6);
-  EXPECT_GT(r.evaluations, 1);
+  // One evaluation of the start, then per round six neighbours, or five after
+  // a move (the way back is not scored again); at least iterations + 1 rounds.
+  EXPECT_GE(r.evaluations, 1 + 5 * (ScanMatcherParams{}.iterations + 1));
+  EXPECT_LE(r.evaluations, 1 + 6 * 200);
 }
 
 TEST(ScanMatcherTest, MatchRecoversThePoseFromAPerturbedStart) {
