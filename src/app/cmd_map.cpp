@@ -118,10 +118,14 @@ void run_map(const MapArgs& a) {
                 config.particles, filter.threads(), static_cast<unsigned long long>(config.seed));
   Progress progress("map");
   LaserScan scan;
-  size_t changes_reported = 0;
+  size_t changes_reported = 0, changes_seen = 0;
   while (reader.next_scan(scan)) {
     filter.process(scan);
     const auto& changes = filter.stats().particle_changes;
+    if (changes.size() > changes_seen) {
+      changes_seen = changes.size();
+      if (changes.back().to < changes.back().from) release_free_memory();
+    }
     if (changes_reported == 0 && !changes.empty()) {
       progress.finish();
       std::fprintf(stderr,

@@ -5,6 +5,10 @@
 #include <cstdio>
 #include <cstring>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 namespace rbpf {
 
 size_t peak_rss_bytes() {
@@ -19,6 +23,12 @@ size_t peak_rss_bytes() {
   struct rusage u {};
   if (getrusage(RUSAGE_SELF, &u) == 0) return static_cast<size_t>(u.ru_maxrss) * 1024;
   return 0;
+}
+
+void release_free_memory() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
 }
 
 }  // namespace rbpf

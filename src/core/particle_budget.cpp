@@ -5,7 +5,7 @@
 namespace rbpf {
 
 size_t ParticleBudget::usable_bytes(size_t reserve_bytes) const {
-  const size_t share = budget_bytes_ / 5 * 4;
+  const size_t share = budget_bytes_ / 10 * 7;
   return share > reserve_bytes ? share - reserve_bytes : 0;
 }
 

@@ -19,11 +19,13 @@ class ParticleBudget {
       : budget_bytes_(budget_bytes), requested_(requested_particles) {}
 
   bool enabled() const { return budget_bytes_ > 0; }
-  // Bytes the filter's own structures may use: 80% of the budget (the rest
-  // covers the program, the allocator's slack and transient buffers) minus
-  // the reserve.
+  // Bytes the filter's own structures may use: 70% of the budget (the rest
+  // covers the program, the allocator's slack and fragmentation, and
+  // transient buffers; measured on MIT Killian, peak RSS runs ~40% above the
+  // filter's own bytes) minus the reserve.
   size_t usable_bytes(size_t reserve_bytes) const;
-  // The particle count to resample to next.
+  // The particle count to resample to next; held_bytes is what the filter
+  // expects to hold after the next update.
   int next_count(size_t held_bytes, size_t reserve_bytes, int current) const;
 
  private:

@@ -327,13 +327,17 @@ MapImage ParticleFilter::best_map() const {
 
 void ParticleFilter::account_memory() {
   const bool trace = update_ % kMemoryTraceEvery == 0;
-  if (!budget_.enabled() && !trace) return;
+  if (!budget_.enabled() && !trace) return;  // O(N): only when needed
   const size_t held = memory().total_bytes();
   const int n = static_cast<int>(particles_.size());
   if (trace) stats_.memory_trace.push_back({update_, n, held});
   if (!budget_.enabled()) return;
   const size_t reserve = map_reserve_bytes();
-  target_particles_ = budget_.next_count(held, reserve, n);
+  // The next update will add about what this one did (new copy-on-write
+  // tiles): decide on the memory expected then, not the memory now.
+  const size_t growth = held > last_held_bytes_ ? held - last_held_bytes_ : 0;
+  last_held_bytes_ = held;
+  target_particles_ = budget_.next_count(held + growth, reserve, n);
   if (n == 1 && held > budget_.usable_bytes(reserve)) stats_.over_budget_with_one_particle = true;
 }
 

@@ -168,6 +168,7 @@ class ParticleFilter {
   double last_update_time_s_ = 0.0;
   int update_ = 0;
   size_t kept_scan_bytes_ = 0;
+  size_t last_held_bytes_ = 0;  // filter memory after the previous update
 };
 
 }  // namespace rbpf

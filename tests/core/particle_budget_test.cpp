@@ -1,5 +1,5 @@
 // ParticleBudget: the count policy, on numbers worked out by hand.
-// Budget 1000 B -> usable 800 B minus the reserve.
+// Budget 1000 B -> usable 700 B minus the reserve.
 #include "core/particle_budget.h"
 
 #include <gtest/gtest.h>
@@ -13,21 +13,21 @@ TEST(ParticleBudgetTest, DisabledKeepsTheRequestedCount) {
   EXPECT_EQ(30, b.next_count(1ull << 40, 0, 30));
 }
 
-TEST(ParticleBudgetTest, UsableIsEightyPercentLessTheReserve) {
+TEST(ParticleBudgetTest, UsableIsSeventyPercentLessTheReserve) {
   const ParticleBudget b(1000, 30);
-  EXPECT_EQ(800u, b.usable_bytes(0));
-  EXPECT_EQ(700u, b.usable_bytes(100));
+  EXPECT_EQ(700u, b.usable_bytes(0));
+  EXPECT_EQ(600u, b.usable_bytes(100));
   EXPECT_EQ(0u, b.usable_bytes(900));  // reserve larger than the share
 }
 
 TEST(ParticleBudgetTest, OverBudgetLowersInProportion) {
   const ParticleBudget b(1000, 100);
-  // held 1000 > usable 800: 100 * 0.8 * 0.9 = 72.
-  EXPECT_EQ(72, b.next_count(1000, 0, 100));
-  // Just over: 100 * 800 / 801 * 0.9 = 89.9 -> 89 (the 10% is headroom).
-  EXPECT_EQ(89, b.next_count(801, 0, 100));
+  // held 1000 > usable 700: 100 * 0.7 * 0.9 = 63.
+  EXPECT_EQ(63, b.next_count(1000, 0, 100));
+  // Just over: 100 * 700 / 701 * 0.9 = 89.9 -> 89 (the 10% is headroom).
+  EXPECT_EQ(89, b.next_count(701, 0, 100));
   // Proportional rounding to the same count still removes one.
-  EXPECT_EQ(1, b.next_count(801, 0, 2));
+  EXPECT_EQ(1, b.next_count(701, 0, 2));
 }
 
 TEST(ParticleBudgetTest, NeverMoreThanHalvedNorBelowOne) {
@@ -40,8 +40,8 @@ TEST(ParticleBudgetTest, NeverMoreThanHalvedNorBelowOne) {
 
 TEST(ParticleBudgetTest, GrowsBackByAQuarterUpToTheRequest) {
   const ParticleBudget b(1000, 100);
-  EXPECT_EQ(50, b.next_count(479, 0, 40));   // < 0.6 * 800 = 480: 40 + 10
-  EXPECT_EQ(40, b.next_count(480, 0, 40));   // not well below: keep
+  EXPECT_EQ(50, b.next_count(419, 0, 40));   // < 0.6 * 700 = 420: 40 + 10
+  EXPECT_EQ(40, b.next_count(420, 0, 40));   // not well below: keep
   EXPECT_EQ(100, b.next_count(10, 0, 90));   // capped at the requested 100
   EXPECT_EQ(4, b.next_count(10, 0, 3));      // grows by at least one
   EXPECT_EQ(100, b.next_count(10, 0, 100));  // at the request: stays
