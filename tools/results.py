@@ -102,6 +102,15 @@ def main():
         t = s["time_s"]
         lines.append(f"| {name} | {t['motion']:.2f} | {t['matching']:.2f} | {t['weighting']:.2f} "
                      f"| {t['resampling']:.2f} | {t['map_update']:.2f} |")
+    lines += ["", "Notes:", "",
+              "- Trajectory: the best particle's path at every update; scans between two updates",
+              "  are placed from both neighbouring updates with odometry and blended by time",
+              "  (`ParticleFilter::best_trajectory`).",
+              "- The free-cell check of the beam score is off by default (`free_cell_check`): GMapping's",
+              "  own check reads a cell half a map away, so in effect GMapping has none, and enabling a",
+              "  real check made Intel and MIT Killian worse in our measurements.",
+              "- Times are wall-clock on a shared machine: compare ratios from one run only",
+              "  (`tools/benchmark.py` for speed-ups)."]
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         f.write("\n".join(lines) + "\n")

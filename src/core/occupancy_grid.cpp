@@ -28,7 +28,7 @@ void OccupancyGrid::add_ray(double x0, double y0, double x1, double y1, bool hit
   const int sx = x < xe ? 1 : -1, sy = y < ye ? 1 : -1;
   int err = dx + dy;
   while (x != xe || y != ye) {  // every cell before the end: free
-    if (inside(x, y)) cells_[index(x, y)].visits += 1;
+    if (inside(x, y)) bump(cells_[index(x, y)].visits);
     const int e2 = 2 * err;
     if (e2 >= dy) {
       err += dy;
@@ -41,8 +41,9 @@ void OccupancyGrid::add_ray(double x0, double y0, double x1, double y1, bool hit
   }
   if (hit && inside(xe, ye)) {
     Counts& c = cells_[index(xe, ye)];
-    c.hits += 1;
-    c.visits += 1;
+    if (c.visits == UINT16_MAX) return;  // saturated: keep the ratio
+    bump(c.hits);
+    bump(c.visits);
   }
 }
 

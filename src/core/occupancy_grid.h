@@ -31,10 +31,11 @@ class OccupancyGrid {
   MapImage to_image(double occupied_threshold) const;
 
  private:
-  struct Counts {
-    uint32_t hits = 0;
-    uint32_t visits = 0;
+  struct Counts {  // 4 bytes a cell; counts saturate at 65535 (the ratio stays)
+    uint16_t hits = 0;
+    uint16_t visits = 0;
   };
+  static void bump(uint16_t& c) { c += c < UINT16_MAX; }
   size_t index(int ix, int iy) const {
     return static_cast<size_t>(iy - iy_min_) * width_ + (ix - ix_min_);
   }

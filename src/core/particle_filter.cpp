@@ -343,10 +343,10 @@ void ParticleFilter::account_memory() {
 
 size_t ParticleFilter::map_reserve_bytes() const {
   if (particles_.empty()) return 0;
-  // render_map: 8 B of counts and 1 B of image per cell, 1 B per pixel when
+  // render_map: 4 B of counts and 1 B of image per cell, 1 B per pixel when
   // written, and a 40 B ray for each 4 B range kept.
   const size_t cells = particles_[best_index()].map.extent_cells();
-  return cells * 10 + kept_scan_bytes_ * 10;
+  return cells * 6 + kept_scan_bytes_ * 10;
 }
 
 FilterMemory ParticleFilter::memory() const {
