@@ -8,12 +8,14 @@ namespace rbpf {
 namespace {
 
 // exp(x) for the beam score. With the default kernel and sigma the argument is
-// in [-0.23, 0], where a degree-8 Taylor polynomial is within 6e-9 (relative)
-// of exp and costs a fifth of a libm call; elsewhere libm is used.
+// in [-0.23, 0] (a cell mean at most 1.5 cells from the endpoint in x and y),
+// where the degree-5 Taylor polynomial is within 4e-7 (relative) of exp; it is
+// evaluated in Estrin's form, three short chains instead of one long one.
+// Elsewhere libm is used.
 inline double score_exp(double x) {
-  if (x < -0.5) return std::exp(x);
-  return 1.0 + x * (1.0 + x * (1.0 / 2 + x * (1.0 / 6 + x * (1.0 / 24 + x * (1.0 / 120 +
-         x * (1.0 / 720 + x * (1.0 / 5040 + x * (1.0 / 40320))))))));
+  if (x < -0.25) return std::exp(x);
+  const double x2 = x * x;
+  return (1.0 + x) + x2 * ((1.0 / 2 + x * (1.0 / 6)) + x2 * (1.0 / 24 + x * (1.0 / 120)));
 }
 
 }  // namespace
