@@ -55,4 +55,7 @@ if(RBPF_BUILD_TESTS)
   add_subdirectory(tests/io)
   add_subdirectory(tests/sim)
   add_subdirectory(tests/e2e)
+  add_subdirectory(tests/app)
 endif()
+
+include(cmake/packaging.cmake)

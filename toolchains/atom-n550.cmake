@@ -10,7 +10,10 @@
 # which some hosts lack. RBPF_QEMU_CPU chooses how the tests run:
 #   auto (default)  natively if this host has SSSE3 and MOVBE, else under
 #                   qemu-x86_64 -cpu Conroe,+movbe (Core 2's ISA plus MOVBE:
-#                   Bonnell's instruction set; qemu rejects anything newer)
+#                   Bonnell's instruction set). qemu-user runs newer
+#                   instructions too, so neither way proves the binary is
+#                   Bonnell-only; tools/cross-test.sh atom checks that by
+#                   disassembly.
 #   none            always natively
 #   <qemu model>    always under qemu-x86_64 -cpu <model>, e.g. Conroe,+movbe
 set(CMAKE_SYSTEM_NAME Linux)

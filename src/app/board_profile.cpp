@@ -51,7 +51,7 @@ int get_int(const nlohmann::json& j, const std::string& key, const std::string& 
 // An integer of bytes or a string such as "1200MiB".
 uint64_t get_bytes(const nlohmann::json& j, const std::string& key, const std::string& source) {
   const nlohmann::json& v = required(j, key, source);
-  if (v.is_number_unsigned()) return v.get<uint64_t>();
+  if (v.is_number_integer() && v.get<int64_t>() >= 0) return v.get<uint64_t>();
   if (v.is_string()) {
     try {
       return parse_byte_size(v.get<std::string>());
@@ -139,6 +139,9 @@ BoardProfile load_board_profile(const std::string& name_or_path, const std::stri
       throw std::runtime_error("--board " + name_or_path +
                                ": no board directory found (looked in: " +
                                join(board_dir_candidates()) + "; set RBPF_BOARD_DIR)");
+    if (!fs::is_directory(board_dir))
+      throw std::runtime_error("--board " + name_or_path + ": board directory " + board_dir +
+                               " does not exist");
     file = fs::path(board_dir) / (name_or_path + ".json");
     if (!fs::exists(file))
       throw std::runtime_error("unknown board '" + name_or_path + "': no " + file.string() +
@@ -166,11 +169,11 @@ void apply_board_profile(const BoardProfile& board, SlamConfig& config) {
 std::string describe_board_profile(const BoardProfile& b) {
   char line[512];
   std::snprintf(line, sizeof line,
-                "board %s (%s): %d threads, %d particles (max %d), memory budget %.1f GiB, "
+                "board %s (%s): %d threads, %d particles (max %d), memory budget %.0f MiB, "
                 "config %s",
                 b.name.c_str(), b.source.c_str(), b.threads,
                 std::min(b.default_particles, b.max_particles), b.max_particles,
-                b.memory_budget_bytes / 1073741824.0, b.config.dump().c_str());
+                b.memory_budget_bytes / 1048576.0, b.config.dump().c_str());
   return line;
 }
 

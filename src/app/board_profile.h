@@ -45,7 +45,7 @@ BoardProfile load_board_profile(const std::string& name_or_path, const std::stri
 void apply_board_profile(const BoardProfile& board, SlamConfig& config);
 
 // One line for the log: "board odroid-x2 (FILE): 4 threads, 30 particles
-// (max 150), memory budget 1.2 GiB, config {}".
+// (max 150), memory budget 1200 MiB, config {}".
 std::string describe_board_profile(const BoardProfile& board);
 
 // The board directory: $RBPF_BOARD_DIR, else <exe>/../share/rbpf-slam/board

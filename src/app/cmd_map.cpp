@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/board_profile.h"
 #include "app/byte_size.h"
 #include "app/config_fields.h"
 #include "app/progress.h"
@@ -24,7 +25,7 @@ namespace rbpf {
 namespace {
 
 struct MapArgs {
-  std::string log, out_dir, config_file;
+  std::string log, out_dir, config_file, board;
   std::vector<std::string> assignments;
   int particles = -1, threads = -1;
   std::string memory_budget;
@@ -33,8 +34,13 @@ struct MapArgs {
 };
 
 SlamConfig build_config(const MapArgs& a) {
-  SlamConfig c;  // defaults <- config file <- command line
+  SlamConfig c;  // defaults <- config file <- board profile <- command line
   if (!a.config_file.empty()) apply_config_file(a.config_file, c);
+  if (!a.board.empty()) {
+    const BoardProfile board = load_board_profile(a.board, find_board_dir());
+    apply_board_profile(board, c);
+    if (!a.quiet) std::printf("%s\n", describe_board_profile(board).c_str());
+  }
   for (const std::string& s : a.assignments) apply_config_assignment(s, c);
   if (a.particles >= 0) c.particles = a.particles;
   if (a.threads >= 0) c.threads = a.threads;
@@ -177,6 +183,8 @@ void add_map_command(CLI::App& app) {
   cmd->add_option("--memory-budget", args->memory_budget,
                   "cap the particles to fit, e.g. 1GiB, 512MiB (default: none)");
   cmd->add_option("--config", args->config_file, "JSON file of parameters");
+  cmd->add_option("--board", args->board,
+                  "board profile: odroid-x2, eeepc-1015, raspberry-pi-4 or a JSON file");
   cmd->add_option("--set", args->assignments, "set a parameter, e.g. --set sigma=0.05");
   cmd->add_flag("--strict", args->strict, "stop at the first malformed log line");
   cmd->add_flag("--quiet", args->quiet, "print nothing but warnings and errors");

@@ -37,6 +37,13 @@ check "eval prints the translational error" contains "$tmp/eval.out" 'translatio
 check "1 and 2 threads give the same trajectory" cmp -s "$tmp/out/trajectory.txt" "$tmp/out1/trajectory.txt"
 check "1 and 2 threads give the same map" cmp -s "$tmp/out/map.pgm" "$tmp/out1/map.pgm"
 
+# Board profiles: applied and reported; an unknown one is named with the known ones.
+"$bin" map "$tmp/sim/office.clf" --out "$tmp/board" --particles 4 --board odroid-x2 > "$tmp/b1" 2>&1
+check "--board applies the profile and says so" contains "$tmp/b1" 'board odroid-x2'
+check "--board sets the threads" contains "$tmp/b1" '4 threads'
+"$bin" map "$tmp/sim/office.clf" --out "$tmp/board2" --board no-such-board > "$tmp/b2" 2>&1
+check "unknown board fails, listing the known ones" contains "$tmp/b2" 'eeepc-1015'
+
 # Bad input: clear messages, no crash.
 "$bin" map "$tmp/missing.clf" --out "$tmp/x" > "$tmp/e1" 2>&1
 check "missing log fails" test $? -eq 1

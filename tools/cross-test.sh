@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Cross-builds rbpf-slam for a board and runs its tests under qemu-user:
+#   tools/cross-test.sh armhf|aarch64|atom [--build-only]
+# armhf: Odroid X2 (Cortex-A9), aarch64: Raspberry Pi 3/4, atom: Eee PC 1015.
+# Installs what it needs (cross g++, qemu-user, file), unpacks the target
+# sysroot (tools/sysroot.sh), configures and builds with the CMake preset of
+# that name into build-ARCH/, runs ctest without the benchmark-log tests
+# (label "dataset": hours under emulation), then packages the .deb, unpacks it
+# into a scratch root and maps a short simulated run with the packaged binary.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+target=${1:?usage: tools/cross-test.sh armhf|aarch64|atom [--build-only]}
+build_only=0
+[ "${2:-}" = "--build-only" ] && build_only=1
+case "$target" in
+  armhf)   triplet=arm-linux-gnueabihf; deb_arch=armhf; file_says="ARM, EABI5"
+           emulator=(qemu-arm -L /usr/$triplet -cpu cortex-a9) ;;
+  aarch64) triplet=aarch64-linux-gnu;   deb_arch=arm64; file_says="ARM aarch64"
+           emulator=(qemu-aarch64 -L /usr/$triplet -cpu cortex-a53) ;;
+  atom)    triplet="";                  deb_arch=amd64; file_says="x86-64"
+           emulator=()  # native, as in toolchains/atom-n550.cmake, unless MOVBE is missing
+           grep -qw movbe /proc/cpuinfo || emulator=(qemu-x86_64 -cpu Conroe,+movbe) ;;
+  *) echo "tools/cross-test.sh: unknown target '$target' (armhf, aarch64 or atom)" >&2; exit 2 ;;
+esac
+jobs=$(nproc)
+start=$SECONDS
+phase() { echo "== cross-test $target: $* ($((SECONDS - start)) s)"; }
+
+phase "dependencies"
+tools/install-deps.sh
+packages=(qemu-user file googletest)
+[ -n "$triplet" ] && packages+=("g++-$triplet")
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+if [ -n "$triplet" ]; then
+  tools/sysroot.sh "$deb_arch"
+  emulator+=(-E "LD_LIBRARY_PATH=/usr/$triplet/lib:$PWD/build-sysroot/$deb_arch/lib/$triplet")
+fi
+
+phase "configure and build (preset $target)"
+cmake --preset "$target" > /dev/null
+cmake --build --preset "$target" -j "$jobs"
+bin=build-$target/src/app/rbpf-slam
+file "$bin"
+file "$bin" | grep -q "$file_says" || { echo "FAIL: $bin is not $file_says" >&2; exit 1; }
+if [ "$target" = atom ]; then
+  # Running on this host proves nothing about the Atom (qemu-user runs newer
+  # instructions too): look for SSE4.x, POPCNT, CRC32, AVX (ymm/zmm) in the code.
+  newer=$(objdump -d --no-show-raw-insn "$bin" "build-$target"/tests/*/*_test |
+          grep -cE '[[:space:]](round[sp][sd]|pmulld|ptest|blendv?p[sd]|pblend(vb|w)|pextr[dq]|pinsr[dq]|pmin[su][dw]|pmax[su][dw]|popcnt|crc32|lzcnt|tzcnt)[[:space:]]|%[yz]mm' || true)
+  echo "instructions beyond Bonnell in the binaries: $newer"
+  [ "$newer" -eq 0 ] || { echo "FAIL: code the Atom N550 cannot run" >&2; exit 1; }
+fi
+
+if [ "$build_only" -eq 0 ]; then
+  phase "ctest under emulation (without label dataset)"
+  ctest --preset "$target" -j "$jobs"
+fi
+
+phase "package and run the packaged binary"
+(cd "build-$target" && cpack -G DEB > /dev/null)
+deb=$(ls "build-$target"/rbpf-slam_*_"$deb_arch".deb)
+dpkg-deb --info "$deb" | grep -E "Architecture|Depends"
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+dpkg-deb -x "$deb" "$scratch/root"
+test -f "$scratch/root/usr/share/rbpf-slam/board/odroid-x2.json"
+run=("${emulator[@]}" "$scratch/root/usr/bin/rbpf-slam")
+"${run[@]}" simulate --out "$scratch/sim/office.clf" --duration 60 > /dev/null
+"${run[@]}" map "$scratch/sim/office.clf" --out "$scratch/map" --particles 8 --seed 1
+"${run[@]}" eval --relations "$scratch/sim/office.relations" "$scratch/map/trajectory.txt"
+phase "done: $deb"
