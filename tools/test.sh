@@ -5,7 +5,12 @@
 #     logs and are skipped with a message otherwise;
 #  2. the serial build (-DRBPF_OPENMP=OFF): its tests, and a check that it and
 #     the OpenMP build at 1, 2, 3, 4 and 8 threads give identical outputs;
-#  3. the ASan + UBSan build: every test but the benchmark logs, no report allowed.
+#  3. the ASan + UBSan build: every test but the benchmark logs, no report allowed;
+#  4. the boards (docs/BOARDS.md): the armhf (Odroid X2) cross build and its
+#     suite under qemu-arm, the Atom (Eee PC, -march=bonnell) build and its
+#     suite, both without the benchmark logs, and the aarch64 (Raspberry Pi)
+#     build; each packaged .deb maps a short simulated run. About 7 minutes on
+#     2 cores; RBPF_SKIP_CROSS=1 leaves this step out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
@@ -22,3 +27,9 @@ tools/check-determinism.sh build/src/app/rbpf-slam build-serial/src/app/rbpf-sla
 cmake --preset asan > /dev/null
 cmake --build --preset asan -j "$jobs"
 ctest --preset asan -j "$jobs" --timeout 900 -LE dataset
+
+if [ "${RBPF_SKIP_CROSS:-0}" != 1 ]; then
+  tools/cross-test.sh armhf
+  tools/cross-test.sh aarch64 --build-only
+  tools/cross-test.sh atom
+fi
