@@ -11,9 +11,10 @@ import argparse
 import datetime
 import json
 import os
-import platform
 import subprocess
 import sys
+
+from benchmark import cpu_model  # one way to name the machine, shared with the benchmark
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_DATASETS = ["intel", "aces", "mit-killian"]
@@ -26,17 +27,6 @@ GMAPPING = {"intel": "0.0397 ± 0.0344 m, 1.90 ± 1.67°", "aces": "0.0506 ± 0.
 
 def sh(cmd):
     return subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-
-
-def cpu_name():
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def main():
@@ -77,7 +67,7 @@ def main():
         "# Accuracy and time on the benchmark logs",
         "",
         f"Made by `tools/results.py` on {datetime.date.today().isoformat()}, commit `{commit}`"
-        + (" (with uncommitted changes)" if dirty else "") + f", on {cpu_name()}, "
+        + (" (with uncommitted changes)" if dirty else "") + f", on {cpu_model()}, "
         f"{os.cpu_count()} logical CPUs. Default parameters (GMapping's ROS defaults), "
         f"N = {a.particles}, seed {a.seed}. Metric: Kümmerle et al. (2009) relations, "
         "mean ± sample std.",
