@@ -8,7 +8,7 @@
 #   C/C++ runtime, libgomp   the cross compiler's own /usr/<triplet> (Debian's
 #                            *-cross packages), so no CMAKE_SYSROOT is set: the
 #                            compiler already knows its libc.
-#   zlib                     RBPF_SYSROOT, the target's .debs unpacked by
+#   zlib, LCM, glib          RBPF_SYSROOT, the target's .debs unpacked by
 #                            tools/sysroot.sh (never dpkg-installed: a second
 #                            libc under multiarch on the host is asking for it).
 #   Eigen, CLI11, nlohmann   the host's header-only packages; they hold no
@@ -33,6 +33,9 @@ if(NOT EXISTS "${RBPF_SYSROOT}/usr/include/zlib.h")
                       "(or set RBPF_SYSROOT)")
 endif()
 list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES RBPF_SYSROOT RBPF_TARGET_CPU RBPF_QEMU_CPU)
+# liblcm.so needs libglib-2.0 (and glib its own): the linker finds them here.
+set(CMAKE_EXE_LINKER_FLAGS_INIT
+    "-Wl,-rpath-link,${RBPF_SYSROOT}/lib/${RBPF_TRIPLET}:${RBPF_SYSROOT}/usr/lib/${RBPF_TRIPLET}")
 
 # Libraries, headers and packages from the target only; programs from the host.
 set(CMAKE_FIND_ROOT_PATH "${RBPF_SYSROOT}" /usr/${RBPF_TRIPLET})

@@ -27,23 +27,12 @@ start=$SECONDS
 phase() { echo "== cross-test $target: $* ($((SECONDS - start)) s)"; }
 
 phase "dependencies"
-tools/install-deps.sh
-packages=(qemu-user file googletest)
-[ -n "$triplet" ] && packages+=("g++-$triplet")
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "installing: ${missing[*]}"
-  sudo=""
-  [ "$(id -u)" -ne 0 ] && sudo="sudo"
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+extra=(qemu-user file googletest)
+[ -n "$triplet" ] && extra+=("g++-$triplet")
+tools/install-deps.sh "${extra[@]}"
 if [ -n "$triplet" ]; then
   tools/sysroot.sh "$deb_arch"
-  emulator+=(-E "LD_LIBRARY_PATH=/usr/$triplet/lib:$PWD/build-sysroot/$deb_arch/lib/$triplet")
+  emulator+=(-E "LD_LIBRARY_PATH=/usr/$triplet/lib:$PWD/build-sysroot/$deb_arch/lib/$triplet:$PWD/build-sysroot/$deb_arch/usr/lib/$triplet")
 fi
 
 phase "configure and build (preset $target)"

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# Installs what rbpf-slam needs to build and test on Debian 12, if missing.
+# Installs what rbpf-slam needs to build and test on Debian 12, if missing:
+#   tools/install-deps.sh [MORE_PACKAGES...]
+# (LCM: the library, lcm-gen / lcm-logger / lcm-logplayer / lcm-spy, and
+# lcm.jar with a JDK for the lcm-spy classes.)
 set -euo pipefail
-packages=(cmake g++ make libeigen3-dev zlib1g-dev libgtest-dev libcli11-dev nlohmann-json3-dev)
+packages=(cmake g++ make libeigen3-dev zlib1g-dev libgtest-dev libcli11-dev nlohmann-json3-dev
+          liblcm-dev liblcm-bin liblcm-java default-jdk-headless python3-venv "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Unpacks the target libraries rbpf-slam links into a build-local sysroot for
+# Unpacks the target libraries rbpf-slam links (zlib, LCM and glib) into a build-local sysroot for
 # the cross toolchains: tools/sysroot.sh armhf|arm64  ->  build-sysroot/ARCH/
 #
 # The .debs come from the host's own apt sources, through a private apt state
@@ -16,7 +16,8 @@ case "$arch" in
   armhf|arm64) ;;
   *) echo "tools/sysroot.sh: unknown architecture '$arch' (armhf or arm64)" >&2; exit 2 ;;
 esac
-packages=(zlib1g zlib1g-dev)
+# zlib, and LCM with what its library needs at link and run time.
+packages=(zlib1g zlib1g-dev liblcm1 liblcm-dev libglib2.0-0 libpcre2-8-0 libffi8 libmount1 libblkid1 libselinux1)
 root=$PWD/build-sysroot/$arch
 state=$PWD/build-sysroot/.apt-$arch
 stamp=$root/.packages

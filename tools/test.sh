@@ -14,6 +14,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
+tools/setup-venv.sh  # the LCM monitor's Python (lcm, numpy, matplotlib) for the e2e test
 jobs=$(nproc)
 
 tools/build.sh

@@ -1,13 +1,18 @@
-# The `rbpf-slam` command: map, eval, simulate.
+# The `rbpf-slam` command: map, live, eval, simulate.
 add_library(rbpf_app_support STATIC
   board_profile.cpp
   byte_size.cpp
   config_fields.cpp
   progress.cpp
   resource_usage.cpp
+  slam_options.cpp
+  mapping_session.cpp
 )
 target_include_directories(rbpf_app_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(rbpf_app_support PUBLIC rbpf_core nlohmann_json::nlohmann_json)
+target_link_libraries(rbpf_app_support PUBLIC rbpf_core rbpf_io rbpf_lcm nlohmann_json::nlohmann_json)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(rbpf_app_support PUBLIC CLI11::CLI11)
+endif()
 # The last place `--board NAME` looks for board/NAME.json: this source tree,
 # for a binary run from its build directory (see find_board_dir()).
 set_source_files_properties(board_profile.cpp PROPERTIES
@@ -18,6 +23,7 @@ add_executable(rbpf-slam
   cmd_map.cpp
   cmd_eval.cpp
   cmd_simulate.cpp
+  cmd_live.cpp
 )
 target_link_libraries(rbpf-slam PRIVATE rbpf_app_support rbpf_core rbpf_io rbpf_sim)
 if(TARGET CLI11::CLI11)

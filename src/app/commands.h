@@ -8,5 +8,6 @@ namespace rbpf {
 void add_map_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
+void add_live_command(CLI::App& app);
 
 }  // namespace rbpf

@@ -1,4 +1,4 @@
-// rbpf-slam: map, evaluate, simulate.
+// rbpf-slam: map, live, evaluate, simulate.
 #include <cstdio>
 #include <exception>
 
@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   rbpf::add_map_command(app);
   rbpf::add_eval_command(app);
   rbpf::add_simulate_command(app);
+  rbpf::add_live_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

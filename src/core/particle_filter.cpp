@@ -144,6 +144,7 @@ bool ParticleFilter::process(const LaserScan& input) {
   const double dt = seconds_since(t0);
   stats_.total_update_s += dt;
   stats_.max_update_s = std::max(stats_.max_update_s, dt);
+  stats_.last_update_s = dt;
   return true;
 }
 

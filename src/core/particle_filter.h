@@ -78,6 +78,7 @@ struct FilterStats {
   double last_neff = 0.0;
   double total_update_s = 0.0;  // time in updates (steps 2-5 and the update's step 1)
   double max_update_s = 0.0;
+  double last_update_s = 0.0;   // the latest update
   PhaseTimes phases;
   std::vector<ParticleCountChange> particle_changes;
   bool over_budget_with_one_particle = false;
@@ -127,6 +128,7 @@ class ParticleFilter {
   size_t map_reserve_bytes() const;
   static constexpr int kMemoryTraceEvery = 25;
   int threads() const { return threads_; }
+  int requested_particles() const { return config_.particles; }
 
  private:
   struct ScanRecord {

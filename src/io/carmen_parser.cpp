@@ -89,6 +89,11 @@ class Record {
 
 CarmenLine malformed(const Record& r) { return {CarmenLineKind::Malformed, r.error()}; }
 
+// Beam angles are kept at the precision of the ranges (float), the precision
+// LCM's planar_lidar_t carries them in: a scan read from a log and the same
+// scan received over LCM are then the same scan, bit for bit.
+double sensor_precision(double angle_rad) { return static_cast<double>(static_cast<float>(angle_rad)); }
+
 Pose2 make_pose(double x, double y, double theta) { return {x, y, normalize_angle(theta)}; }
 
 // Reads "x y theta" at fields first..first+2 with the given names.
@@ -139,8 +144,9 @@ CarmenLine parse_flaser(const std::vector<std::string_view>& tok, LaserScan& sca
   scan.odometry = odom;
   scan.laser_offset = between(odom, laser);
   // No field of view in FLASER: 180 degrees from -90 by CARMEN convention.
-  scan.start_angle_rad = -kPi / 2.0;
-  scan.angle_increment_rad = (n % 2 == 1 && n > 1) ? kPi / static_cast<double>(n - 1) : kPi / static_cast<double>(n);
+  scan.start_angle_rad = sensor_precision(-kPi / 2.0);
+  scan.angle_increment_rad = sensor_precision(
+      (n % 2 == 1 && n > 1) ? kPi / static_cast<double>(n - 1) : kPi / static_cast<double>(n));
   scan.ranges_m.assign(t_ranges.begin(), t_ranges.end());
   return {CarmenLineKind::Laser, {}};
 }
@@ -199,8 +205,8 @@ CarmenLine parse_robotlaser1(const std::vector<std::string_view>& tok, LaserScan
   scan.timestamp_s = ipc_ts;
   scan.odometry = robot;
   scan.laser_offset = between(robot, laser);
-  scan.start_angle_rad = start;
-  scan.angle_increment_rad = resolution;
+  scan.start_angle_rad = sensor_precision(start);
+  scan.angle_increment_rad = sensor_precision(resolution);
   scan.ranges_m.assign(t_ranges.begin(), t_ranges.end());
   return {CarmenLineKind::Laser, {}};
 }

@@ -7,15 +7,30 @@ rbpf_add_test(dataset_accuracy_test SOURCES dataset_accuracy_test.cpp LIBS rbpf_
 
 # cli_test.sh runs the binary itself, so a cross build hands it a wrapper that
 # starts it through the toolchain's emulator (qemu-user).
-set(cli_binary $<TARGET_FILE:rbpf-slam>)
-if(CMAKE_CROSSCOMPILING_EMULATOR)
-  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
-  set(cli_binary ${CMAKE_CURRENT_BINARY_DIR}/rbpf-slam-emulated)
-  file(GENERATE OUTPUT ${cli_binary}
-       CONTENT "#!/bin/sh\nexec ${emulator} $<TARGET_FILE:rbpf-slam> \"$@\"\n"
-       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
-                        WORLD_READ WORLD_EXECUTE)
-endif()
+# rbpf_program(VAR target): the path that runs `target`, through a wrapper.
+function(rbpf_program var target)
+  set(path $<TARGET_FILE:${target}>)
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
+    set(path ${CMAKE_CURRENT_BINARY_DIR}/${target}-emulated)
+    file(GENERATE OUTPUT ${path}
+         CONTENT "#!/bin/sh\nexec ${emulator} $<TARGET_FILE:${target}> \"$@\"\n"
+         FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                          WORLD_READ WORLD_EXECUTE)
+  endif()
+  set(${var} ${path} PARENT_SCOPE)
+endfunction()
+rbpf_program(cli_binary rbpf-slam)
+rbpf_program(carmen2lcm_binary carmen2lcm)
 add_test(NAME cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${cli_binary})
 set_tests_properties(cli_test PROPERTIES LABELS e2e)
+
+# The LCM bridge end to end: publisher -> monitor (tools/rbpf-monitor, on the
+# host's Python even for a cross build), and an LCM log replayed into `live`.
+set(RBPF_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
+    "Python with lcm, numpy and matplotlib (tools/setup-venv.sh)")
+add_test(NAME lcm_e2e_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_e2e_test.sh ${cli_binary} ${carmen2lcm_binary}
+                 ${RBPF_PYTHON} ${PROJECT_SOURCE_DIR}/tools/rbpf-monitor)
+set_tests_properties(lcm_e2e_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)

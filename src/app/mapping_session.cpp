@@ -1,0 +1,118 @@
+#include "app/mapping_session.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "app/config_fields.h"
+#include "app/resource_usage.h"
+#include "io/map_writer.h"
+#include "io/trajectory_io.h"
+
+namespace rbpf {
+
+MappingSession::MappingSession(const SlamConfig& config, std::unique_ptr<SlamPublisher> publisher,
+                               std::string source)
+    : config_(config), filter_(config), publisher_(std::move(publisher)), source_(std::move(source)) {}
+
+NodeCounters MappingSession::with_rss(NodeCounters counters) const {
+  counters.rss_bytes = static_cast<int64_t>(current_rss_bytes());
+  counters.source = source_;
+  return counters;
+}
+
+void MappingSession::process(const LaserScan& scan, NodeCounters counters) {
+  filter_.process(scan);
+  const FilterStats& s = filter_.stats();
+  if (s.memory_trace.size() > rss_trace_.size()) rss_trace_.push_back(current_rss_bytes());
+  if (s.particle_changes.size() > changes_seen_) {
+    if (changes_seen_ == 0) {
+      const ParticleCountChange& c = s.particle_changes[0];
+      std::fprintf(stderr,
+                   "\nmemory budget: %.0f MiB held, lowering particles from %d to %d "
+                   "(further changes are listed in summary.json)\n",
+                   c.held_bytes / 1048576.0, c.from, c.to);
+    }
+    changes_seen_ = s.particle_changes.size();
+    if (s.particle_changes.back().to < s.particle_changes.back().from) release_free_memory();
+  }
+  if (publisher_ && s.updates > updates_seen_) publisher_->on_update(filter_, with_rss(counters));
+  updates_seen_ = s.updates;
+}
+
+nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary, double wall_s) const {
+  const FilterStats& s = filter_.stats();
+  const FilterMemory m = filter_.memory();
+  const double mean_update_s = s.updates ? s.total_update_s / static_cast<double>(s.updates) : 0.0;
+  nlohmann::json j;
+  j["log"] = source_;
+  j["scans"] = source_summary;
+  j["scans"]["processed"] = s.updates;
+  j["scans"]["rejected_invalid"] = s.rejected_invalid;
+  j["scans"]["time_backwards"] = s.time_backwards;
+  j["scans"]["odometry_jumps"] = s.odometry_jumps;
+  j["filter"] = {{"updates", s.updates},         {"resamplings", s.resamplings},
+                 {"unmatched", s.unmatched},     {"last_neff", s.last_neff},
+                 {"particles_requested", config_.particles},
+                 {"particles_final", filter_.particles().size()}, {"threads", filter_.threads()},
+                 {"seed", config_.seed}};
+  j["time_s"] = {{"total", wall_s},
+                 {"updates", s.total_update_s},
+                 {"motion", s.phases.motion_s},
+                 {"matching", s.phases.matching_s},
+                 {"weighting", s.phases.weighting_s},
+                 {"resampling", s.phases.resampling_s},
+                 {"map_update", s.phases.map_update_s}};
+  j["update_ms"] = {{"mean", 1e3 * mean_update_s}, {"max", 1e3 * s.max_update_s}};
+  j["memory"] = {{"peak_rss_bytes", peak_rss_bytes()},
+                 {"filter_bytes", m.total_bytes()},
+                 {"unique_tiles", m.unique_tiles},
+                 {"tile_bytes", m.tile_bytes},
+                 {"tile_index_bytes", m.tile_index_bytes},
+                 {"trajectory_nodes", m.trajectory_nodes},
+                 {"trajectory_bytes", m.trajectory_bytes}};
+  nlohmann::json changes = nlohmann::json::array();
+  for (const ParticleCountChange& e : s.particle_changes)
+    changes.push_back({{"update", e.update}, {"from", e.from}, {"to", e.to}, {"held_bytes", e.held_bytes}});
+  j["memory_budget"] = {{"budget_bytes", config_.memory_budget_bytes},
+                        {"particle_changes", changes},
+                        {"over_budget_with_one_particle", s.over_budget_with_one_particle}};
+  nlohmann::json trace = nlohmann::json::array();
+  for (size_t i = 0; i < s.memory_trace.size(); ++i) {
+    const MemorySample& ms = s.memory_trace[i];
+    trace.push_back({ms.update, ms.particles, ms.filter_bytes, i < rss_trace_.size() ? rss_trace_[i] : 0});
+  }
+  j["memory_trace"] = {{"columns", {"update", "particles", "filter_bytes", "rss_bytes"}}, {"rows", trace}};
+  if (publisher_) {
+    nlohmann::json channels = nlohmann::json::object();
+    size_t bytes = 0;
+    for (const auto& [name, t] : publisher_->traffic()) {
+      channels[name] = {{"messages", t.messages}, {"bytes", t.bytes}};
+      bytes += t.bytes;
+    }
+    j["lcm"] = {{"channels", channels}, {"bytes", bytes}, {"map_versions", publisher_->map_version()}};
+  }
+  j["config"] = config_to_json(config_);
+  return j;
+}
+
+void MappingSession::finish(const std::string& out_dir, const nlohmann::json& source_summary,
+                            NodeCounters counters) {
+  if (filter_.stats().scans == 0) throw std::runtime_error(source_ + ": no laser scans");
+  if (filter_.stats().over_budget_with_one_particle)
+    std::fprintf(stderr, "warning: the memory budget is too small even for one particle; "
+                         "ran with one particle over budget\n");
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path dir(out_dir);
+  write_trajectory((dir / "trajectory.txt").string(), filter_.best_trajectory());
+  const MapImage map = filter_.best_map();
+  write_map(out_dir, "map", map);
+  if (publisher_) publisher_->finish(filter_, map, with_rss(counters));
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::ofstream out(dir / "summary.json");
+  if (!(out << summary_json(source_summary, wall_s).dump(2) << "\n"))
+    throw std::runtime_error("cannot write " + (dir / "summary.json").string());
+}
+
+}  // namespace rbpf

@@ -1,0 +1,50 @@
+// MappingSession: the filter with what runs around it in `map` and `live`:
+// the memory budget's messages, the RSS trace, the optional LCM publisher,
+// and the output files (map, trajectory.txt, summary.json).
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/particle_filter.h"
+#include "core/slam_config.h"
+#include "lcm/slam_publisher.h"
+
+namespace rbpf {
+
+class MappingSession {
+ public:
+  // `publisher` may be null (nothing is published).
+  MappingSession(const SlamConfig& config, std::unique_ptr<SlamPublisher> publisher, std::string source);
+
+  // Feeds one scan to the filter; publishes after an update. `counters`
+  // are the source's (received, dropped, rejected) for the status message.
+  void process(const LaserScan& scan, NodeCounters counters = {});
+
+  const ParticleFilter& filter() const { return filter_; }
+
+  // Writes DIR/{map.pgm,map.yaml,map.png,trajectory.txt,summary.json} and
+  // publishes the final map and status. `source_summary` goes into
+  // summary.json under "scans" (the source's own counts), beside the
+  // filter's. Throws if there was no scan at all.
+  void finish(const std::string& out_dir, const nlohmann::json& source_summary, NodeCounters counters = {});
+
+ private:
+  nlohmann::json summary_json(const nlohmann::json& source_summary, double wall_s) const;
+  NodeCounters with_rss(NodeCounters counters) const;
+
+  SlamConfig config_;
+  ParticleFilter filter_;
+  std::unique_ptr<SlamPublisher> publisher_;
+  std::string source_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  size_t changes_seen_ = 0;
+  size_t updates_seen_ = 0;
+  std::vector<size_t> rss_trace_;  // RSS at each memory-trace sample
+};
+
+}  // namespace rbpf

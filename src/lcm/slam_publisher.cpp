@@ -1,0 +1,224 @@
+#include "lcm/slam_publisher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "lcm/input_decoder.h"
+#include "lcm/tile_codec.h"
+#include "rbpf_lcm/map_info_t.hpp"
+#include "rbpf_lcm/map_tiles_t.hpp"
+#include "rbpf_lcm/particle_cloud_t.hpp"
+#include "rbpf_lcm/path_t.hpp"
+#include "rbpf_lcm/pose_estimate_t.hpp"
+#include "rbpf_lcm/slam_status_t.hpp"
+
+namespace rbpf {
+namespace {
+
+// Normalised weights of the particles (exp of the log weights since the last
+// resampling).
+std::vector<double> normalised_weights(const std::vector<Particle>& particles) {
+  std::vector<double> w(particles.size(), 0.0);
+  if (particles.empty()) return w;
+  double max_lw = -INFINITY;
+  for (const Particle& p : particles) max_lw = std::max(max_lw, p.log_weight);
+  double sum = 0.0;
+  for (size_t i = 0; i < particles.size(); ++i) sum += w[i] = std::exp(particles[i].log_weight - max_lw);
+  for (double& x : w) x /= sum;
+  return w;
+}
+
+}  // namespace
+
+SlamPublisher::SlamPublisher(const PublishOptions& options)
+    : options_(options), lcm_(std::make_unique<lcm::LCM>(options.lcm_url)), tiler_(options.tile_size_cells) {
+  if (!lcm_->good())
+    throw std::runtime_error("LCM cannot start on '" +
+                             (options.lcm_url.empty() ? std::string("the default URL") : options.lcm_url) +
+                             "' (is the URL right, and is there a multicast route?)");
+}
+
+SlamPublisher::~SlamPublisher() = default;
+
+template <class Message>
+void SlamPublisher::publish(const std::string& channel, const Message& message) {
+  const std::string full = options_.channel_prefix + channel;
+  const int size = message.getEncodedSize();
+  buffer_.resize(static_cast<size_t>(size));
+  message.encode(buffer_.data(), 0, size);
+  lcm_->publish(full, buffer_.data(), static_cast<unsigned>(size));
+  ChannelTraffic& t = traffic_[full];
+  ++t.messages;
+  t.bytes += static_cast<size_t>(size);
+}
+
+int64_t SlamPublisher::utime_of_last_scan(const ParticleFilter& filter) const {
+  if (filter.particles().empty()) return 0;
+  const TrajectoryNode* node = filter.particles()[filter.best_index()].node.get();
+  return node && node->scan ? utime_of(node->scan->timestamp_s) : 0;
+}
+
+void SlamPublisher::on_update(const ParticleFilter& filter, const NodeCounters& counters) {
+  const FilterStats& s = filter.stats();
+  if (s.updates == last_update_ || filter.particles().empty()) return;
+  last_update_ = s.updates;
+  const int64_t utime = utime_of_last_scan(filter);
+  const std::vector<Particle>& ps = filter.particles();
+  const std::vector<double> w = normalised_weights(ps);
+
+  // Best pose, with the weighted spread of the set as covariance.
+  const Pose2 best = ps[filter.best_index()].pose;
+  double mx = 0, my = 0, ms = 0, mc = 0;
+  for (size_t i = 0; i < ps.size(); ++i) {
+    mx += w[i] * ps[i].pose.x;
+    my += w[i] * ps[i].pose.y;
+    ms += w[i] * std::sin(ps[i].pose.theta);
+    mc += w[i] * std::cos(ps[i].pose.theta);
+  }
+  const double mt = std::atan2(ms, mc);
+  double cov[3][3] = {};
+  for (size_t i = 0; i < ps.size(); ++i) {
+    const double d[3] = {ps[i].pose.x - mx, ps[i].pose.y - my, normalize_angle(ps[i].pose.theta - mt)};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) cov[r][c] += w[i] * d[r] * d[c];
+  }
+  rbpf_lcm::pose_estimate_t pose;
+  pose.utime = utime;
+  pose.update = static_cast<int32_t>(s.updates);
+  pose.x_m = best.x;
+  pose.y_m = best.y;
+  pose.theta_rad = best.theta;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) pose.covariance[3 * r + c] = cov[r][c];
+  publish("POSE", pose);
+
+  // The particle cloud, every k-th particle past the cap.
+  rbpf_lcm::particle_cloud_t cloud;
+  cloud.utime = utime;
+  cloud.update = pose.update;
+  cloud.total = static_cast<int32_t>(ps.size());
+  const size_t cap = static_cast<size_t>(std::max(1, options_.max_particles_sent));
+  const size_t stride = (ps.size() + cap - 1) / cap;
+  for (size_t i = 0; i < ps.size(); i += stride) {
+    cloud.x_m.push_back(static_cast<float>(ps[i].pose.x));
+    cloud.y_m.push_back(static_cast<float>(ps[i].pose.y));
+    cloud.theta_rad.push_back(static_cast<float>(ps[i].pose.theta));
+    cloud.weight.push_back(static_cast<float>(w[i]));
+  }
+  cloud.n = static_cast<int32_t>(cloud.x_m.size());
+  publish("PARTICLES", cloud);
+
+  // Updates 1, 1 + k, 1 + 2k, ...: the first map comes with the first scan.
+  if (options_.map_every_updates > 0 && (s.updates - 1) % static_cast<size_t>(options_.map_every_updates) == 0) {
+    const bool keyframe = map_version_ % std::max(1, options_.keyframe_every_maps) == 0;
+    publish_map(filter, filter.best_map(), keyframe);
+  }
+  publish_status(filter, counters, false);
+}
+
+void SlamPublisher::finish(const ParticleFilter& filter, const MapImage& final_map, const NodeCounters& counters) {
+  publish_map(filter, final_map, true);
+  publish_status(filter, counters, true);
+}
+
+void SlamPublisher::publish_map(const ParticleFilter& filter, const MapImage& map, bool keyframe) {
+  const int64_t utime = utime_of_last_scan(filter);
+  const int32_t version = ++map_version_;
+  const std::vector<MapTile> tiles = keyframe ? tiler_.keyframe(map) : tiler_.changed(map);
+
+  // Tiles into batches of at most max_batch_bytes (a single tile may exceed
+  // it only if it compresses worse than its raw size; then it goes alone).
+  std::vector<rbpf_lcm::map_tiles_t> batches(1);
+  size_t batch_bytes = 0;
+  for (const MapTile& t : tiles) {
+    rbpf_lcm::map_tile_t m;
+    m.tx = t.tx;
+    m.ty = t.ty;
+    if (!t.all_unknown()) {
+      const std::vector<uint8_t> z = compress_cells(t.cells);
+      m.data.assign(z.begin(), z.end());
+    }
+    m.nbytes = static_cast<int32_t>(m.data.size());
+    const size_t bytes = 12 + m.data.size();
+    if (batch_bytes > 0 && batch_bytes + bytes > options_.max_batch_bytes) {
+      batches.emplace_back();
+      batch_bytes = 0;
+    }
+    batches.back().tiles.push_back(std::move(m));
+    batch_bytes += bytes;
+  }
+
+  const MapWindow w = window_of(map);
+  rbpf_lcm::map_info_t info;
+  info.utime = utime;
+  info.version = version;
+  info.keyframe = keyframe;
+  info.nbatches = static_cast<int32_t>(batches.size());
+  info.tile_size = tiler_.tile_size();
+  info.resolution_m = w.resolution_m;
+  info.cell_ix0 = w.cell_ix0;
+  info.cell_iy0 = w.cell_iy0;
+  info.width = w.width;
+  info.height = w.height;
+  info.origin_x_m = w.origin_x_m;
+  info.origin_y_m = w.origin_y_m;
+  publish("MAP_INFO", info);
+  for (size_t b = 0; b < batches.size(); ++b) {
+    rbpf_lcm::map_tiles_t& m = batches[b];
+    m.utime = utime;
+    m.version = version;
+    m.keyframe = keyframe;
+    m.batch = static_cast<int32_t>(b);
+    m.nbatches = info.nbatches;
+    m.tile_size = info.tile_size;
+    m.ntiles = static_cast<int32_t>(m.tiles.size());
+    publish("MAP_TILES", m);
+  }
+
+  // The best particle's path at its updates, thinned to the cap.
+  rbpf_lcm::path_t path;
+  path.utime = utime;
+  if (!filter.particles().empty()) {
+    const std::vector<const TrajectoryNode*> nodes = lineage(filter.particles()[filter.best_index()].node.get());
+    const size_t cap = static_cast<size_t>(std::max(2, options_.max_path_poses));
+    const size_t stride = (nodes.size() + cap - 1) / cap;
+    for (size_t i = 0; i < nodes.size(); i += std::max<size_t>(1, stride)) {
+      path.x_m.push_back(static_cast<float>(nodes[i]->pose.x));
+      path.y_m.push_back(static_cast<float>(nodes[i]->pose.y));
+    }
+    if (!nodes.empty() && (nodes.size() - 1) % std::max<size_t>(1, stride) != 0) {
+      path.x_m.push_back(static_cast<float>(nodes.back()->pose.x));
+      path.y_m.push_back(static_cast<float>(nodes.back()->pose.y));
+    }
+  }
+  path.n = static_cast<int32_t>(path.x_m.size());
+  publish("PATH", path);
+}
+
+void SlamPublisher::publish_status(const ParticleFilter& filter, const NodeCounters& counters, bool finished) {
+  const FilterStats& s = filter.stats();
+  rbpf_lcm::slam_status_t st;
+  st.utime = utime_of_last_scan(filter);
+  st.update = static_cast<int32_t>(s.updates);
+  st.scans_received = counters.scans_received;
+  st.scans_processed = static_cast<int64_t>(s.scans);
+  st.scans_dropped = counters.scans_dropped;
+  st.messages_rejected = counters.messages_rejected;
+  st.particles = static_cast<int32_t>(filter.particles().size());
+  st.particles_requested = filter.requested_particles();
+  st.update_ms = 1e3 * s.last_update_s;
+  st.mean_update_ms = s.updates ? 1e3 * s.total_update_s / static_cast<double>(s.updates) : 0.0;
+  st.neff = s.last_neff;
+  // The latest sample of the memory trace: memory() walks every particle's map.
+  st.filter_bytes = s.memory_trace.empty() ? 0 : static_cast<int64_t>(s.memory_trace.back().filter_bytes);
+  st.rss_bytes = counters.rss_bytes;
+  st.map_version = map_version_;
+  st.finished = finished;
+  st.source = counters.source;
+  publish("STATUS", st);
+}
+
+}  // namespace rbpf
