@@ -13,6 +13,7 @@ endif()
 
 option(RBPF_OPENMP "Run particle-independent steps in parallel with OpenMP" ON)
 option(RBPF_BUILD_TESTS "Build the test suite" ON)
+option(RBPF_FUZZ "Build the libFuzzer targets of tests/fuzz (clang: -fsanitize=fuzzer,address,undefined)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
@@ -59,6 +60,10 @@ if(RBPF_BUILD_TESTS)
   add_subdirectory(tests/e2e)
   add_subdirectory(tests/app)
   add_subdirectory(tests/lcm)
+endif()
+# Fuzz targets: libFuzzer binaries with RBPF_FUZZ, replay tests with RBPF_BUILD_TESTS.
+if(RBPF_BUILD_TESTS OR RBPF_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(cmake/packaging.cmake)

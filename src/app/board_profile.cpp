@@ -153,7 +153,7 @@ BoardProfile load_board_profile(const std::string& name_or_path, const std::stri
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     fail(source, std::string("not valid JSON: ") + e.what());
   }
   return parse_profile(j, source, file.stem().string());

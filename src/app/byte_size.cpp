@@ -7,6 +7,9 @@
 namespace rbpf {
 
 uint64_t parse_byte_size(const std::string& text) {
+  // strtod stops at a NUL, which would read "1\0GiB" as 1 byte.
+  if (text.find('\0') != std::string::npos)
+    throw std::invalid_argument("'" + text + "' is not a memory size (it holds a NUL byte)");
   const char* begin = text.c_str();
   char* end = nullptr;
   const double value = std::strtod(begin, &end);

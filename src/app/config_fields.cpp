@@ -117,7 +117,7 @@ void apply_config_file(const std::string& path, SlamConfig& config) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     fail(path, std::string("not valid JSON: ") + e.what());
   }
   apply_config_json(j, config, path);
@@ -131,7 +131,7 @@ void apply_config_assignment(const std::string& assignment, SlamConfig& config) 
   nlohmann::json v;
   try {
     v = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
+  } catch (const nlohmann::json::exception&) {  // parse_error, or out_of_range for 1e999
     fail("--set", "value of '" + key + "' is not a number: '" + text + "'");
   }
   nlohmann::json j;

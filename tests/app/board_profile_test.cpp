@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/byte_size.h"
 #include "app/config_fields.h"
 
 namespace fs = std::filesystem;
@@ -199,6 +200,36 @@ TEST_F(BoardDir, BoardDirectoryComesFromTheEnvironmentFirst) {
   EXPECT_NE(candidates[1].find("share/rbpf-slam/board"), std::string::npos) << candidates[1];
   // Without the variable a binary in a build tree finds the source's board/.
   EXPECT_EQ(rbpf::find_board_dir(), kBoardDir);
+}
+
+// Found by the fuzz targets (tests/fuzz/regressions/): a JSON number too large
+// for a double ("1e999") made nlohmann throw out_of_range, not parse_error, and
+// it escaped as a bare json exception instead of an error naming the file.
+TEST_F(BoardDir, NumberOverflowIsAnErrorNamingTheFile) {
+  const std::string msg = error_for("{\"cores\": 1e999}");
+  EXPECT_NE(msg.find((dir_ / "bad.json").string() + ": not valid JSON"), std::string::npos) << msg;
+  const std::string config = write("config", "{\"sigma\": -1e999}");
+  SlamConfig c;
+  try {
+    rbpf::apply_config_file(config, c);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(config + ": not valid JSON", 0), 0u) << e.what();
+  }
+  try {
+    rbpf::apply_config_assignment("sigma=1e999", c);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--set: value of 'sigma'"), std::string::npos) << e.what();
+  }
+}
+
+// Found by the byte_size fuzz target: strtod stops at a NUL, so "1\0GiB" (a
+// board profile can hold "1\u0000GiB") was read as 1 byte.
+TEST(ByteSize, NulByteIsNotASize) {
+  EXPECT_EQ(rbpf::parse_byte_size("1GiB"), 1ull << 30);
+  EXPECT_THROW(rbpf::parse_byte_size(std::string("1\0GiB", 5)), std::invalid_argument);
+  EXPECT_THROW(rbpf::parse_byte_size(std::string("64KiB\0", 6)), std::invalid_argument);
 }
 
 }  // namespace
