@@ -88,7 +88,7 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
     nlohmann::json channels = nlohmann::json::object();
     size_t bytes = 0;
     for (const auto& [name, t] : publisher_->traffic()) {
-      channels[name] = {{"messages", t.messages}, {"bytes", t.bytes}};
+      channels[name] = {{"messages", t.messages}, {"bytes", t.bytes}, {"max_message_bytes", t.max_bytes}};
       bytes += t.bytes;
     }
     j["lcm"] = {{"channels", channels}, {"bytes", bytes}, {"map_versions", publisher_->map_version()}};

@@ -53,6 +53,7 @@ void SlamPublisher::publish(const std::string& channel, const Message& message) 
   ChannelTraffic& t = traffic_[full];
   ++t.messages;
   t.bytes += static_cast<size_t>(size);
+  t.max_bytes = std::max(t.max_bytes, static_cast<size_t>(size));
 }
 
 int64_t SlamPublisher::utime_of_last_scan(const ParticleFilter& filter) const {

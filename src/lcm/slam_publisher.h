@@ -50,7 +50,8 @@ struct NodeCounters {
 
 struct ChannelTraffic {
   size_t messages = 0;
-  size_t bytes = 0;  // encoded payload, without LCM's UDP headers
+  size_t bytes = 0;      // encoded payload, without LCM's UDP headers
+  size_t max_bytes = 0;  // the largest message
 };
 
 class SlamPublisher {
