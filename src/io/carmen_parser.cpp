@@ -3,6 +3,7 @@
 #include "io/carmen_parser.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -106,6 +107,14 @@ bool read_pose(Record& r, size_t first, const char* const names[3], Pose2& out) 
   return true;
 }
 
+// The laser pose in the robot frame. Finite poses far enough apart (1e308 and
+// -1e308) give an infinite offset, which the filter would silently drop.
+bool laser_offset(Record& r, const Pose2& robot, const Pose2& laser, const char* robot_name, Pose2& out) {
+  out = between(robot, laser);
+  if (std::isfinite(out.x) && std::isfinite(out.y) && std::isfinite(out.theta)) return true;
+  return r.fail(std::string("laser pose and ") + robot_name + " pose are too far apart (offset is not finite)");
+}
+
 thread_local std::vector<float> t_ranges;      // scratch: scan stays untouched on error
 thread_local std::vector<float> t_remissions;
 
@@ -139,10 +148,12 @@ CarmenLine parse_flaser(const std::vector<std::string_view>& tok, LaserScan& sca
   if (!read_pose(r, b, kLaser, laser) || !read_pose(r, b + 3, kOdom, odom) ||
       !r.real(b + 6, "ipc_timestamp", true, ipc_ts) || !r.real(b + 8, "logger_timestamp", true, logger_ts))
     return malformed(r);
+  Pose2 offset;
+  if (!laser_offset(r, odom, laser, "odom", offset)) return malformed(r);
 
   scan.timestamp_s = ipc_ts;
   scan.odometry = odom;
-  scan.laser_offset = between(odom, laser);
+  scan.laser_offset = offset;
   // No field of view in FLASER: 180 degrees from -90 by CARMEN convention.
   scan.start_angle_rad = sensor_precision(-kPi / 2.0);
   scan.angle_increment_rad = sensor_precision(
@@ -187,6 +198,16 @@ CarmenLine parse_robotlaser1(const std::vector<std::string_view>& tok, LaserScan
       !r.real(5, "maximum_range", false, max_range) || !r.real(6, "accuracy", false, accuracy) ||
       !r.integer(7, "remission_mode", remission_mode))
     return malformed(r);
+  // The angles are kept as float (sensor_precision): a double beyond float's range does not fit.
+  constexpr double kFloatMax = std::numeric_limits<float>::max();
+  if (std::fabs(start) > kFloatMax) {
+    r.fail(2, "start_angle", "is out of range");
+    return malformed(r);
+  }
+  if (std::fabs(resolution) > kFloatMax) {
+    r.fail(4, "angular_resolution", "is out of range");
+    return malformed(r);
+  }
   if (!r.readings(9, n, "range", t_ranges) || !r.readings(un + 10, m, "remission", t_remissions))
     return malformed(r);
   const size_t b = un + um + 10;
@@ -201,10 +222,12 @@ CarmenLine parse_robotlaser1(const std::vector<std::string_view>& tok, LaserScan
   double ipc_ts = 0, logger_ts = 0;
   if (!r.real(b + 11, "ipc_timestamp", true, ipc_ts) || !r.real(b + 13, "logger_timestamp", true, logger_ts))
     return malformed(r);
+  Pose2 offset;
+  if (!laser_offset(r, robot, laser, "robot", offset)) return malformed(r);
 
   scan.timestamp_s = ipc_ts;
   scan.odometry = robot;
-  scan.laser_offset = between(robot, laser);
+  scan.laser_offset = offset;
   scan.start_angle_rad = sensor_precision(start);
   scan.angle_increment_rad = sensor_precision(resolution);
   scan.ranges_m.assign(t_ranges.begin(), t_ranges.end());

@@ -3,8 +3,8 @@
 // The contract (src/io/carmen_parser.h): never throws, never crashes; a line
 // it cannot use is Malformed with a message naming the record type; the
 // output it does not fill is left untouched. Checked besides the sanitizers:
-//  - Laser: no message, 1..1000000 ranges, finite timestamp and odometry,
-//    odometry angle in (-pi, pi]; ODOM likewise; Laser leaves `odom`
+//  - Laser: no message, 1..1000000 ranges, finite timestamp, odometry,
+//    laser offset and beam angles, odometry angle in (-pi, pi]; ODOM likewise; Laser leaves `odom`
 //    untouched, Odometry leaves `scan` untouched, Malformed/Ignored leave both;
 //  - Malformed: the message starts with "FLASER: ", "ROBOTLASER1: " or
 //    "ODOM: " after the line's first field, and is printable ASCII;
@@ -83,6 +83,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       FUZZ_CHECK(!scan.ranges_m.empty() && scan.ranges_m.size() <= 1000000, std::to_string(scan.ranges_m.size()));
       FUZZ_CHECK(std::isfinite(scan.timestamp_s), std::to_string(scan.timestamp_s));
       FUZZ_CHECK(finite_pose(scan.odometry) && normalized(scan.odometry.theta), "odometry");
+      // The parser rejects non-finite poses and angles, so what it computes
+      // from them must be finite too (else the filter silently drops the scan).
+      FUZZ_CHECK(finite_pose(scan.laser_offset), "laser_offset not finite");
+      FUZZ_CHECK(std::isfinite(scan.start_angle_rad) && std::isfinite(scan.angle_increment_rad),
+                 std::to_string(scan.start_angle_rad) + " " + std::to_string(scan.angle_increment_rad));
       FUZZ_CHECK(same(odom, odom0), "a laser line changed the odometry output");
       break;
     case CarmenLineKind::Odometry:

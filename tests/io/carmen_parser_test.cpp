@@ -224,6 +224,25 @@ TEST(CarmenParser, RobotLaser1Errors) {
                    "field 23 (ipc_timestamp) 'nan' is not finite");
 }
 
+// A line the parser accepts gives a scan the filter can use: finite numbers
+// in, finite numbers out. Finite poses 2e308 apart overflowed the laser offset
+// to inf, and a ROBOTLASER1 angle beyond float's range (angles are kept as
+// float) became inf; the filter then dropped the scan without a message. Both
+// are now Malformed, naming what is wrong (tests/fuzz/regressions/carmen_line/).
+TEST(CarmenParser, ValuesThatOverflowTheScanAreMalformed) {
+  expect_malformed("FLASER 1 0.5 1e308 0 0 -1e308 0 0 1 h 2",
+                   "FLASER: laser pose and odom pose are too far apart (offset is not finite)");
+  expect_malformed("ROBOTLASER1 0 -1.5 3.0 1.5 80 0.01 0 2 1 2 0 0 -1.7e308 0 0 1.7e308 0 0 0 0 0 0 9 h 9",
+                   "ROBOTLASER1: laser pose and robot pose are too far apart");
+  const std::string tail = " 0 0 0 0 0 0 0 0 0 0 0 9 h 9";
+  expect_malformed("ROBOTLASER1 0 -1e39 3.0 1.5 80 0.01 0 2 1 2 0" + tail, "field 2 (start_angle) '-1e39' is out of range");
+  expect_malformed("ROBOTLASER1 0 -1.5 3.0 1e300 80 0.01 0 2 1 2 0" + tail,
+                   "field 4 (angular_resolution) '1e300' is out of range");
+  // Large but representable values are still data.
+  EXPECT_EQ(parse("FLASER 1 0.5 1e300 0 0 1e300 0 0 1 h 2").line.kind, CarmenLineKind::Laser);
+  EXPECT_EQ(parse("ROBOTLASER1 0 -3e38 3.0 1.5 80 0.01 0 2 1 2 0" + tail).line.kind, CarmenLineKind::Laser);
+}
+
 // --- ODOM ---------------------------------------------------------------------
 
 TEST(CarmenParser, OdomFieldsByHand) {
