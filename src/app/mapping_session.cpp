@@ -81,9 +81,12 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
   nlohmann::json trace = nlohmann::json::array();
   for (size_t i = 0; i < s.memory_trace.size(); ++i) {
     const MemorySample& ms = s.memory_trace[i];
-    trace.push_back({ms.update, ms.particles, ms.filter_bytes, i < rss_trace_.size() ? rss_trace_[i] : 0});
+    trace.push_back({ms.update, ms.particles, ms.filter_bytes, ms.map_bytes, ms.trajectory_bytes,
+                     i < rss_trace_.size() ? rss_trace_[i] : 0});
   }
-  j["memory_trace"] = {{"columns", {"update", "particles", "filter_bytes", "rss_bytes"}}, {"rows", trace}};
+  j["memory_trace"] = {
+      {"columns", {"update", "particles", "filter_bytes", "map_bytes", "trajectory_bytes", "rss_bytes"}},
+      {"rows", trace}};
   if (publisher_) {
     nlohmann::json channels = nlohmann::json::object();
     size_t bytes = 0;

@@ -329,9 +329,10 @@ MapImage ParticleFilter::best_map() const {
 void ParticleFilter::account_memory() {
   const bool trace = update_ % kMemoryTraceEvery == 0;
   if (!budget_.enabled() && !trace) return;  // O(N): only when needed
-  const size_t held = memory().total_bytes();
+  const FilterMemory mem = memory();
+  const size_t held = mem.total_bytes();
   const int n = static_cast<int>(particles_.size());
-  if (trace) stats_.memory_trace.push_back({update_, n, held});
+  if (trace) stats_.memory_trace.push_back({update_, n, held, mem.tile_bytes + mem.tile_index_bytes, mem.trajectory_bytes});
   if (!budget_.enabled()) return;
   const size_t reserve = map_reserve_bytes();
   // The next update will add about what this one did (new copy-on-write

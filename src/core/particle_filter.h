@@ -64,7 +64,9 @@ struct ParticleCountChange {
 struct MemorySample {
   int update = 0;
   int particles = 0;
-  size_t filter_bytes = 0;
+  size_t filter_bytes = 0;      // all of FilterMemory
+  size_t map_bytes = 0;         // tiles and their indices
+  size_t trajectory_bytes = 0;  // trajectory nodes and their scans
 };
 
 struct FilterStats {

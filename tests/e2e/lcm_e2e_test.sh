@@ -5,7 +5,8 @@
 #   2. the same with a share of tile messages dropped on purpose: equal again
 #      after the final keyframe;
 #   3. a CARMEN log -> carmen2lcm -> lcm-logplayer -> `rbpf-slam live` gives the
-#      trajectory and map of `rbpf-slam map` on the log when nothing is dropped.
+#      trajectory and map of `rbpf-slam map` on the log when nothing is dropped;
+#   4. --realtime paces the run by the log's timestamps.
 # Usage: lcm_e2e_test.sh RBPF_SLAM CARMEN2LCM PYTHON MONITOR
 # (the binaries may be qemu wrappers: the node then runs emulated, the monitor
 # and lcm-logplayer on the host). Exit 77 (skipped) without the Python tools.
@@ -66,6 +67,14 @@ cat "$tmp/live.log"
 check "live dropped nothing" grep -q '"dropped_busy": 0' "$tmp/live/summary.json"
 check "live trajectory equals map's" cmp "$tmp/direct/trajectory.txt" "$tmp/live/trajectory.txt"
 check "live map equals map's" cmp "$tmp/direct/map.pgm" "$tmp/live/map.pgm"
+
+# --realtime plays the log at its own pace: a 6 s log takes at least ~5 s.
+"$bin" simulate --out "$tmp/short.clf" --duration 6 > /dev/null
+t0=$(date +%s.%N)
+"$bin" map "$tmp/short.clf" --out "$tmp/rt" --particles 4 --publish --realtime --lcm-url "$(url 4)" --quiet
+t1=$(date +%s.%N)
+took=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
+check "--realtime takes the log's time ($took s for a 6 s log)" awk -v t="$took" 'BEGIN { exit !(t >= 5) }'
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
