@@ -4,9 +4,10 @@
   tools/memory-plot.py SUMMARY.json OUT.png [--title TEXT]
 
 Plots the filter's own count (map tiles, trajectory, total) and the process
-RSS, sampled every 25 updates (summary.json "memory_trace"), and prints the
-figures a long-run report needs: peak RSS, and the growth of each series over
-the last half of the run, in MiB per 1000 updates.
+RSS, sampled every 25 updates (summary.json "memory_trace"), with the area the
+best particle's map covers, and prints the figures a long-run report needs:
+peak RSS, and the growth of each series over the last half of the run, in MiB
+(or m²) per 1000 updates.
 """
 import argparse
 import json
@@ -48,6 +49,12 @@ def main():
             ax.plot(upd, [b / 2**20 for b in col[key]], label=label, color=color)
     ax.set_xlabel("filter update")
     ax.set_ylabel("MiB")
+    if "map_area_m2" in col:
+        ax2 = ax.twinx()
+        ax2.plot(upd, col["map_area_m2"], "--", color="tab:gray", label="explored area (best map)")
+        ax2.set_ylabel("explored area [m²] (dashed)")
+        ax2.set_ylim(bottom=0)
+        ax2.legend(loc="lower right")
     ax.set_title(a.title or s.get("log", ""), fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend()
@@ -64,6 +71,10 @@ def main():
             print("%-20s first %.1f MiB, max %.1f MiB, last %.1f MiB; slope over the last half: %.2f MiB / 1000 "
                   "updates" % (label, col[key][0] / 2**20, max(col[key]) / 2**20, col[key][-1] / 2**20,
                                slope_mib_per_kupdate(upd[half:], col[key][half:])))
+    if "map_area_m2" in col:
+        area = col["map_area_m2"]
+        print("explored area        first %.0f m², last %.0f m²; slope over the last half: %.0f m² / 1000 updates"
+              % (area[0], area[-1], slope_mib_per_kupdate(upd[half:], area[half:]) * 2**20))
     print("wrote", a.out)
 
 

@@ -82,10 +82,11 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
   for (size_t i = 0; i < s.memory_trace.size(); ++i) {
     const MemorySample& ms = s.memory_trace[i];
     trace.push_back({ms.update, ms.particles, ms.filter_bytes, ms.map_bytes, ms.trajectory_bytes,
-                     i < rss_trace_.size() ? rss_trace_[i] : 0});
+                     i < rss_trace_.size() ? rss_trace_[i] : 0, ms.map_area_m2});
   }
   j["memory_trace"] = {
-      {"columns", {"update", "particles", "filter_bytes", "map_bytes", "trajectory_bytes", "rss_bytes"}},
+      {"columns",
+       {"update", "particles", "filter_bytes", "map_bytes", "trajectory_bytes", "rss_bytes", "map_area_m2"}},
       {"rows", trace}};
   if (publisher_) {
     nlohmann::json channels = nlohmann::json::object();

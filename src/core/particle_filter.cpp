@@ -332,7 +332,13 @@ void ParticleFilter::account_memory() {
   const FilterMemory mem = memory();
   const size_t held = mem.total_bytes();
   const int n = static_cast<int>(particles_.size());
-  if (trace) stats_.memory_trace.push_back({update_, n, held, mem.tile_bytes + mem.tile_index_bytes, mem.trajectory_bytes});
+  if (trace) {
+    // The explored area: the tiles the best particle's map holds.
+    const double tile_m = GridMap::kTileSize * config_.delta_m;
+    const double area_m2 = n ? static_cast<double>(particles_[best_index()].map.tile_count()) * tile_m * tile_m : 0.0;
+    stats_.memory_trace.push_back(
+        {update_, n, held, mem.tile_bytes + mem.tile_index_bytes, mem.trajectory_bytes, area_m2});
+  }
   if (!budget_.enabled()) return;
   const size_t reserve = map_reserve_bytes();
   // The next update will add about what this one did (new copy-on-write

@@ -67,6 +67,7 @@ struct MemorySample {
   size_t filter_bytes = 0;      // all of FilterMemory
   size_t map_bytes = 0;         // tiles and their indices
   size_t trajectory_bytes = 0;  // trajectory nodes and their scans
+  double map_area_m2 = 0.0;     // area of the tiles the best particle's map holds
 };
 
 struct FilterStats {

@@ -46,7 +46,7 @@ std::string format_flaser_line(const LaserScan& scan, const std::string& host) {
   if (n == 0) throw std::invalid_argument("format_flaser_line: scan has no ranges");
   // The parser's 180-degree convention; anything else would be read back wrong.
   const double expected_inc = (n % 2 == 1 && n > 1) ? kPi / static_cast<double>(n - 1) : kPi / static_cast<double>(n);
-  constexpr double kTolRad = 1e-9;
+  constexpr double kTolRad = 1e-6;  // the parser keeps angles at float precision
   if (!(std::fabs(scan.start_angle_rad + kPi / 2.0) <= kTolRad) ||
       !(std::fabs(scan.angle_increment_rad - expected_inc) <= kTolRad))
     throw std::invalid_argument("format_flaser_line: FLASER needs a 180 degree scan from -90 degrees, got start " +

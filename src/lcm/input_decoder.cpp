@@ -1,6 +1,7 @@
 #include "lcm/input_decoder.h"
 
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "bot_core/planar_lidar_t.hpp"
@@ -36,11 +37,16 @@ std::string decode_planar_lidar(const void* data, size_t size, LidarMessage& out
   if (n < 0 || static_cast<size_t>(n) > (size - kFixed) / 4)
     return "planar_lidar_t nranges " + std::to_string(n) + " does not fit its " + std::to_string(size) + " bytes";
   const int64_t m = read_be32(p + 20 + 4 * n);
-  if (m < 0 || kFixed + 4 * static_cast<size_t>(n) + 4 * static_cast<size_t>(m) != size)
+  // Compared in int64: 4 * m overflows a 32-bit size_t for m >= 2^30.
+  if (m < 0 || static_cast<int64_t>(kFixed) + 4 * n + 4 * m != static_cast<int64_t>(size))
     return "planar_lidar_t nintensities " + std::to_string(m) + " does not match its " + std::to_string(size) +
            " bytes";
   bot_core::planar_lidar_t msg;
-  if (msg.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size)) return "undecodable planar_lidar_t";
+  try {
+    if (msg.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size)) return "undecodable planar_lidar_t";
+  } catch (const std::exception& e) {  // the checks above should make this unreachable
+    return std::string("undecodable planar_lidar_t (") + e.what() + ")";
+  }
   if (!std::isfinite(msg.rad0) || !std::isfinite(msg.radstep))
     return "planar_lidar_t with a non-finite rad0 or radstep";
   if (n == 0) return "planar_lidar_t with no ranges";

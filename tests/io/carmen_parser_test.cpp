@@ -45,6 +45,9 @@ std::string flaser(int n) {
   return "FLASER " + std::to_string(n) + ranges_text(n) + " 1 2 0.5 1 2 0.5 100.25 host 100.5";
 }
 
+// Beam angles come out at float precision (see carmen_parser.cpp).
+double f32(double a) { return static_cast<double>(static_cast<float>(a)); }
+
 const std::string kOdom = "ODOM 1.5 -2.25 0.75 0.3 -0.1 0.0 1234.5 nohost 1234.75";
 
 // --- FLASER -----------------------------------------------------------------
@@ -62,8 +65,8 @@ TEST(CarmenParser, FlaserFieldsByHand) {
   EXPECT_NEAR(p.scan.laser_offset.x, 0.2, 1e-12);
   EXPECT_NEAR(p.scan.laser_offset.y, 0.0, 1e-12);
   EXPECT_NEAR(p.scan.laser_offset.theta, 0.0, 1e-12);
-  EXPECT_DOUBLE_EQ(p.scan.start_angle_rad, -kPi / 2);
-  EXPECT_DOUBLE_EQ(p.scan.angle_increment_rad, kPi / 4);
+  EXPECT_EQ(p.scan.start_angle_rad, f32(-kPi / 2));
+  EXPECT_EQ(p.scan.angle_increment_rad, f32(kPi / 4));
   ASSERT_EQ(p.scan.ranges_m.size(), 4u);
   EXPECT_EQ(p.scan.ranges_m[0], 1.5f);
   EXPECT_TRUE(std::isnan(p.scan.ranges_m[1]));  // raw readings are kept as they are
@@ -88,8 +91,8 @@ TEST(CarmenParser, FlaserAngleConvention) {
   for (const auto& [n, inc] : cases) {
     const Parsed p = parse(flaser(n));
     ASSERT_EQ(p.line.kind, CarmenLineKind::Laser) << n << ": " << p.line.error;
-    EXPECT_DOUBLE_EQ(p.scan.angle_increment_rad, inc) << n;
-    EXPECT_DOUBLE_EQ(p.scan.start_angle_rad, -kPi / 2) << n;
+    EXPECT_EQ(p.scan.angle_increment_rad, f32(inc)) << n;
+    EXPECT_EQ(p.scan.start_angle_rad, f32(-kPi / 2)) << n;
     EXPECT_EQ(p.scan.ranges_m.size(), static_cast<size_t>(n));
   }
 }
@@ -392,7 +395,7 @@ TEST(CarmenWriter, RoundTripThroughTheParser) {
     EXPECT_NEAR(p.scan.laser_offset.x, s.laser_offset.x, 1e-5);
     EXPECT_NEAR(p.scan.laser_offset.y, s.laser_offset.y, 1e-5);
     EXPECT_NEAR(p.scan.laser_offset.theta, s.laser_offset.theta, 1e-5);
-    EXPECT_DOUBLE_EQ(p.scan.angle_increment_rad, s.angle_increment_rad);
+    EXPECT_EQ(p.scan.angle_increment_rad, f32(s.angle_increment_rad));
     EXPECT_EQ(format_flaser_line(p.scan, "nohost").substr(0, 6 + 4 + 5 * 50), text.substr(0, 6 + 4 + 5 * 50));
   }
   OdometryRecord o;

@@ -141,7 +141,7 @@ TEST_F(SimulatorTest, LogHasOneScanPerGroundTruthPose) {
     EXPECT_NEAR(scans[k].timestamp_s, 1000.0 + 0.2 * static_cast<double>(k), 1e-6);
     EXPECT_NEAR(gt[k].timestamp_s, scans[k].timestamp_s, 1e-6);
   }
-  EXPECT_NEAR(scans[0].angle_increment_rad, kPi / 180, 1e-12);
+  EXPECT_NEAR(scans[0].angle_increment_rad, kPi / 180, 1e-9);  // read back at float precision
 }
 
 TEST_F(SimulatorTest, NoiselessRunReproducesTruth) {
@@ -160,9 +160,11 @@ TEST_F(SimulatorTest, NoiselessRunReproducesTruth) {
     EXPECT_NEAR(odo.x, tru.x, 1e-5);
     EXPECT_NEAR(odo.y, tru.y, 1e-5);
     EXPECT_NEAR(normalize_angle(odo.theta - tru.theta), 0.0, 1e-5);
+    // The simulator's own beam angles (the log's are rounded to float, and a
+    // beam grazing a wall corner may hit or miss by that much).
+    const double inc = o.beams % 2 == 0 ? kPi / o.beams : kPi / (o.beams - 1);
     for (size_t i = 0; i < scans[k].ranges_m.size(); ++i) {
-      const double a = tru.theta + scans[k].start_angle_rad +
-                       static_cast<double>(i) * scans[k].angle_increment_rad;
+      const double a = tru.theta - 0.5 * kPi + static_cast<double>(i) * inc;
       const double d = world.cast_ray({tru.x, tru.y}, a, o.sensor_range_m);
       const double expected = std::isinf(d) ? o.no_return_m : d;
       if (std::isinf(d)) ++no_returns;
