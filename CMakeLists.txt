@@ -13,6 +13,7 @@ endif()
 
 option(RBPF_OPENMP "Run particle-independent steps in parallel with OpenMP" ON)
 option(RBPF_BUILD_TESTS "Build the test suite" ON)
+option(RBPF_SIMD "SSE2 / aarch64 NEON in the scan matcher's beam search (OFF: scalar; same results)" ON)
 option(RBPF_FUZZ "Build the libFuzzer targets of tests/fuzz (clang: -fsanitize=fuzzer,address,undefined)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -24,6 +25,10 @@ if(RBPF_OPENMP)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No fused multiply-add contraction: GCC fuses a*b+c on FMA targets (aarch64)
+# by default, even with -std=c++17, which changes the last bit. Off, every
+# build (x86, armhf, aarch64, SIMD or scalar) rounds the same way.
+add_compile_options(-ffp-contract=off)
 if(NOT RBPF_OPENMP)
   add_compile_options(-Wno-unknown-pragmas)  # the serial build ignores `omp` pragmas
 endif()

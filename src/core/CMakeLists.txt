@@ -4,6 +4,7 @@ add_library(rbpf_core STATIC
   motion_model.cpp
   grid_map.cpp
   scan_points.cpp
+  beam_score.cpp
   scan_matcher.cpp
   proposal.cpp
   resampler.cpp
@@ -16,3 +17,6 @@ target_link_libraries(rbpf_core PUBLIC rbpf_types)
 if(RBPF_OPENMP)
   target_link_libraries(rbpf_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# RBPF_SIMD=OFF: the scan matcher's beam search takes the scalar path (beam_score.h).
+set_source_files_properties(beam_score.cpp PROPERTIES
+  COMPILE_DEFINITIONS "RBPF_SIMD=$<BOOL:${RBPF_SIMD}>")

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/beam_score.h"
+
 namespace rbpf {
 namespace {
 
@@ -24,64 +26,36 @@ template <bool kLikelihood>
 ScoreAndLikelihood ScanMatcher::evaluate(const GridMap& map, const Pose2& robot_pose,
                                          const ScanPoints& scan) const {
   const Pose2 lp = compose(robot_pose, scan.laser_offset);
-  const double c = std::cos(lp.theta), s = std::sin(lp.theta);
-  const double delta = map.delta_m();
-  const double mean_unit = map.mean_unit_m();
+  const BeamFrame frame{lp.x, lp.y, std::cos(lp.theta), std::sin(lp.theta)};
+  const BeamWindow window{p_.kernel_size, p_.free_cell_check};
   const double inv_sigma = 1.0 / p_.sigma;
   const double inv_lsigma = 1.0 / p_.lsigma;
   const double no_match_log_likelihood = -0.5 * inv_lsigma;
-  const int k = p_.kernel_size;
   constexpr double kNone = std::numeric_limits<double>::infinity();
 
-  constexpr int kMask = GridMap::kTileSize - 1;
-
-  ScoreAndLikelihood out;
-  for (const BeamPoint& b : scan.matched) {
-    const double ex = lp.x + c * b.x - s * b.y;
-    const double ey = lp.y + s * b.x + c * b.y;
-    const int ix = map.world_to_cell(ex), iy = map.world_to_cell(ey);
-    // d² from the endpoint to the mean of cell (cx, cy), or kNone if empty.
-    auto cell_d2 = [&](const MapCell& cell, int cx, int cy) {
-      const double mx = cx * delta + cell.mean_x * mean_unit - ex;
-      const double my = cy * delta + cell.mean_y * mean_unit - ey;
-      return mx * mx + my * my;
-    };
-    double best_d2 = kNone;
-    const int lx = ix & kMask, ly = iy & kMask;
-    if (!p_.free_cell_check && lx >= k && ly >= k && lx <= kMask - k && ly <= kMask - k) {
-      // Fast path: the whole window lies in one tile (about 9 beams in 10).
-      if (const GridMap::Tile* t = map.tile_of(ix, iy)) {
-        for (int dy = -k; dy <= k; ++dy) {
-          const MapCell* row = t->cells + ((ly + dy) << GridMap::kTileBits) + lx;
-          for (int dx = -k; dx <= k; ++dx) {
-            if (row[dx].hits == 0) continue;
-            best_d2 = std::min(best_d2, cell_d2(row[dx], ix + dx, iy + dy));
-          }
-        }
+  // d² per beam (core/beam_score.h), then the sums in beam order.
+  constexpr size_t kChunk = 256;
+  double d2[kChunk];
+  double score = 0.0, log_likelihood = 0.0;
+  int matched = 0;
+  const size_t n = scan.matched.size();
+  for (size_t i0 = 0; i0 < n; i0 += kChunk) {
+    const size_t m = std::min(kChunk, n - i0);
+    beam_best_d2(map, frame, window, scan.matched.data() + i0, m, d2);
+    for (size_t j = 0; j < m; ++j) {
+      if (d2[j] != kNone) {
+        score += score_exp(-d2[j] * inv_sigma);
+        ++matched;
+        if (kLikelihood) log_likelihood -= d2[j] * inv_lsigma;
+      } else if (kLikelihood) {
+        log_likelihood += no_match_log_likelihood;
       }
-    } else {
-      int fdx = 0, fdy = 0;
-      if (p_.free_cell_check) {
-        fdx = map.world_to_cell(lp.x + c * b.fx - s * b.fy) - ix;
-        fdy = map.world_to_cell(lp.y + s * b.fx + c * b.fy) - iy;
-      }
-      for (int dy = -k; dy <= k; ++dy) {
-        for (int dx = -k; dx <= k; ++dx) {
-          const MapCell& cell = map.cell(ix + dx, iy + dy);
-          if (cell.hits == 0) continue;
-          if (p_.free_cell_check && map.cell(ix + dx + fdx, iy + dy + fdy).hits != 0) continue;
-          best_d2 = std::min(best_d2, cell_d2(cell, ix + dx, iy + dy));
-        }
-      }
-    }
-    if (best_d2 != kNone) {
-      out.score += score_exp(-best_d2 * inv_sigma);
-      ++out.matched_beams;
-      if (kLikelihood) out.log_likelihood -= best_d2 * inv_lsigma;
-    } else if (kLikelihood) {
-      out.log_likelihood += no_match_log_likelihood;
     }
   }
+  ScoreAndLikelihood out;
+  out.score = score;
+  out.log_likelihood = log_likelihood;
+  out.matched_beams = matched;
   return out;
 }
 

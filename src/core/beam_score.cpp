@@ -1,0 +1,285 @@
+#include "core/beam_score.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+// RBPF_SIMD (set by src/core/CMakeLists.txt) is 0 to force the scalar path.
+#ifndef RBPF_SIMD
+#define RBPF_SIMD 1
+#endif
+#if RBPF_SIMD && defined(__SSE2__)
+#include <emmintrin.h>
+#define RBPF_BEAM_SSE2 1
+#elif RBPF_SIMD && defined(__ARM_NEON) && defined(__aarch64__)
+#include <arm_neon.h>
+#define RBPF_BEAM_NEON 1
+#endif
+
+namespace rbpf {
+namespace {
+
+constexpr double kNone = std::numeric_limits<double>::infinity();
+constexpr int kMask = GridMap::kTileSize - 1;
+
+// What every beam of one call shares.
+struct Search {
+  const GridMap& map;
+  BeamFrame f;
+  BeamWindow w;
+  double delta;      // cell size [m]
+  double inv_delta;  // 1 / delta, as GridMap::world_to_cell has it
+  double unit;       // metres per fixed-point unit of a cell mean
+};
+
+Search search_of(const GridMap& map, const BeamFrame& f, const BeamWindow& w) {
+  return {map, f, w, map.delta_m(), 1.0 / map.delta_m(), map.mean_unit_m()};
+}
+
+// The window around tile-local cell (lx, ly) lies in that one tile.
+inline bool window_in_tile(int lx, int ly, int k) {
+  return lx >= k && ly >= k && lx <= kMask - k && ly <= kMask - k;
+}
+
+// The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy).
+inline double search(const Search& q, const BeamPoint& b, double ex, double ey, int ix, int iy) {
+  const GridMap& map = q.map;
+  const int k = q.w.kernel_size;
+  auto cell_d2 = [&](const MapCell& cell, int cx, int cy) {
+    const double mx = cx * q.delta + cell.mean_x * q.unit - ex;
+    const double my = cy * q.delta + cell.mean_y * q.unit - ey;
+    return mx * mx + my * my;
+  };
+  double best = kNone;
+  const int lx = ix & kMask, ly = iy & kMask;
+  if (!q.w.free_cell_check && window_in_tile(lx, ly, k)) {
+    // Fast path: the whole window lies in one tile (about 9 beams in 10).
+    if (const GridMap::Tile* t = map.tile_of(ix, iy)) {
+      for (int dy = -k; dy <= k; ++dy) {
+        const MapCell* row = t->cells + ((ly + dy) << GridMap::kTileBits) + lx;
+        for (int dx = -k; dx <= k; ++dx) {
+          if (row[dx].hits == 0) continue;
+          best = std::min(best, cell_d2(row[dx], ix + dx, iy + dy));
+        }
+      }
+    }
+    return best;
+  }
+  int fdx = 0, fdy = 0;
+  if (q.w.free_cell_check) {
+    const double c = q.f.c, s = q.f.s;
+    fdx = map.world_to_cell(q.f.x + c * b.fx - s * b.fy) - ix;
+    fdy = map.world_to_cell(q.f.y + s * b.fx + c * b.fy) - iy;
+  }
+  for (int dy = -k; dy <= k; ++dy) {
+    for (int dx = -k; dx <= k; ++dx) {
+      const MapCell& cell = map.cell(ix + dx, iy + dy);
+      if (cell.hits == 0) continue;
+      if (q.w.free_cell_check && map.cell(ix + dx + fdx, iy + dy + fdy).hits != 0) continue;
+      best = std::min(best, cell_d2(cell, ix + dx, iy + dy));
+    }
+  }
+  return best;
+}
+
+// Endpoints and their cells for beams [0, m), scalar.
+void endpoints_scalar(const Search& q, const BeamPoint* b, size_t m, double* ex, double* ey,
+                      int* ix, int* iy) {
+  const double c = q.f.c, s = q.f.s;
+  for (size_t i = 0; i < m; ++i) {
+    const double x = q.f.x + c * b[i].x - s * b[i].y;
+    const double y = q.f.y + s * b[i].x + c * b[i].y;
+    ex[i] = x;
+    ey[i] = y;
+    ix[i] = q.map.world_to_cell(x);
+    iy[i] = q.map.world_to_cell(y);
+  }
+}
+
+constexpr size_t kBlock = 64;  // beams per block: the endpoints of a block stay in L1
+
+void scalar_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
+  double ex[kBlock], ey[kBlock];
+  int ix[kBlock], iy[kBlock];
+  for (size_t i0 = 0; i0 < n; i0 += kBlock) {
+    const BeamPoint* b = beams + i0;
+    const size_t m = std::min(kBlock, n - i0);
+    endpoints_scalar(q, b, m, ex, ey, ix, iy);
+    for (size_t i = 0; i < m; ++i) out[i0 + i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
+  }
+}
+
+#if RBPF_BEAM_SSE2 || RBPF_BEAM_NEON
+// Two-lane double vectors, one beam per lane.
+#if RBPF_BEAM_SSE2
+using V = __m128d;
+inline V splat(double a) { return _mm_set1_pd(a); }
+inline V lanes(double a, double b) { return _mm_setr_pd(a, b); }
+inline V lanes(int a, int b) { return _mm_cvtepi32_pd(_mm_setr_epi32(a, b, 0, 0)); }
+inline V add(V a, V b) { return _mm_add_pd(a, b); }
+inline V sub(V a, V b) { return _mm_sub_pd(a, b); }
+inline V mul(V a, V b) { return _mm_mul_pd(a, b); }
+inline void store(double* p, V a) { _mm_storeu_pd(p, a); }
+// GridMap::world_to_cell's floor of v: truncate, then subtract 1 where that
+// rounded up (same as its scalar code for |v| < 2^31).
+inline void floor_lanes(V v, int* out) {
+  const __m128i t = _mm_cvttpd_epi32(v);
+  const __m128i up = _mm_castpd_si128(_mm_cmplt_pd(v, _mm_cvtepi32_pd(t)));  // 64-bit all ones
+  const __m128i i = _mm_add_epi32(t, _mm_shuffle_epi32(up, _MM_SHUFFLE(3, 3, 2, 0)));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out), i);  // lanes 0 and 1
+}
+// The means of cells a (lane 0) and b (lane 1) in fixed-point units, and a
+// mask of the lanes whose cell is empty (hits == 0).
+inline void cell_lanes(const MapCell& a, const MapCell& b, V& mean_x, V& mean_y, V& empty) {
+  int32_t am, bm, ah, bh;  // (mean_x, mean_y) and (mean_y, hits), 16 bits each
+  std::memcpy(&am, &a.mean_x, 4);
+  std::memcpy(&bm, &b.mean_x, 4);
+  std::memcpy(&ah, &a.mean_y, 4);
+  std::memcpy(&bh, &b.mean_y, 4);
+  const __m128i xy = _mm_unpacklo_epi16(_mm_cvtsi32_si128(am), _mm_cvtsi32_si128(bm));
+  const __m128i m32 = _mm_srai_epi32(_mm_unpacklo_epi16(xy, xy), 16);  // ax bx ay by
+  mean_x = _mm_cvtepi32_pd(m32);
+  mean_y = _mm_cvtepi32_pd(_mm_shuffle_epi32(m32, _MM_SHUFFLE(3, 2, 3, 2)));
+  const __m128i hits =
+      _mm_srli_epi32(_mm_unpacklo_epi32(_mm_cvtsi32_si128(ah), _mm_cvtsi32_si128(bh)), 16);
+  empty = _mm_castsi128_pd(_mm_shuffle_epi32(_mm_cmpeq_epi32(hits, _mm_setzero_si128()),
+                                             _MM_SHUFFLE(1, 1, 0, 0)));
+}
+// min(best, d2) in the lanes not in `empty`. d2 >= +0, so max(d2, +0) = d2
+// and max(d2, inf) = inf.
+inline V min_occupied(V best, V d2, V empty) {
+  return _mm_min_pd(best, _mm_max_pd(d2, _mm_and_pd(empty, _mm_set1_pd(kNone))));
+}
+#else
+using V = float64x2_t;
+inline V splat(double a) { return vdupq_n_f64(a); }
+inline V lanes(double a, double b) { return vcombine_f64(vdup_n_f64(a), vdup_n_f64(b)); }
+inline V lanes(int a, int b) { return lanes(static_cast<double>(a), static_cast<double>(b)); }
+inline V add(V a, V b) { return vaddq_f64(a, b); }
+inline V sub(V a, V b) { return vsubq_f64(a, b); }
+inline V mul(V a, V b) { return vmulq_f64(a, b); }
+inline void store(double* p, V a) { vst1q_f64(p, a); }
+inline void floor_lanes(V v, int* out) {  // as the SSE2 one, in int64 lanes
+  const int64x2_t t = vcvtq_s64_f64(v);  // truncates toward zero
+  const int64x2_t i = vaddq_s64(t, vreinterpretq_s64_u64(vcltq_f64(v, vcvtq_f64_s64(t))));
+  vst1_s32(out, vmovn_s64(i));
+}
+inline void cell_lanes(const MapCell& a, const MapCell& b, V& mean_x, V& mean_y, V& empty) {
+  mean_x = lanes(int{a.mean_x}, int{b.mean_x});
+  mean_y = lanes(int{a.mean_y}, int{b.mean_y});
+  empty = vreinterpretq_f64_u64(vceqzq_u64(vcombine_u64(vdup_n_u64(a.hits), vdup_n_u64(b.hits))));
+}
+inline V min_occupied(V best, V d2, V empty) {
+  return vminq_f64(best, vbslq_f64(vreinterpretq_u64_f64(empty), vdupq_n_f64(kNone), d2));
+}
+#endif
+
+// endpoints_scalar, two beams at a time.
+void endpoints_lanes(const Search& q, const BeamPoint* b, size_t m, double* ex, double* ey,
+                     int* ix, int* iy) {
+  const V fx = splat(q.f.x), fy = splat(q.f.y), c = splat(q.f.c), s = splat(q.f.s);
+  const V inv_delta = splat(q.inv_delta), half = splat(0.5);
+  size_t i = 0;
+  for (; i + 2 <= m; i += 2) {
+    const V bx = lanes(b[i].x, b[i + 1].x), by = lanes(b[i].y, b[i + 1].y);
+    const V vx = sub(add(fx, mul(c, bx)), mul(s, by));
+    const V vy = add(add(fy, mul(s, bx)), mul(c, by));
+    store(ex + i, vx);
+    store(ey + i, vy);
+    floor_lanes(add(mul(vx, inv_delta), half), ix + i);
+    floor_lanes(add(mul(vy, inv_delta), half), iy + i);
+  }
+  if (i < m) endpoints_scalar(q, b + i, m - i, ex + i, ey + i, ix + i, iy + i);
+}
+
+const GridMap::Tile kNoTile{};  // all empty: stands in for a tile never written
+
+// search()'s fast path for beams i (lane 0) and j (lane 1) of a block, 3x3
+// window: every cell's d² is computed and the empty ones masked, no branches.
+void window_pair(const Search& q, const double* ex, const double* ey, const int* ix,
+                 const int* iy, size_t i, size_t j, double* out) {
+  auto centre = [&](size_t b) {  // the window's centre cell in its tile
+    const GridMap::Tile* t = q.map.tile_of(ix[b], iy[b]);
+    return (t ? t : &kNoTile)->cells + ((iy[b] & kMask) << GridMap::kTileBits) + (ix[b] & kMask);
+  };
+  const MapCell* ci = centre(i);
+  const MapCell* cj = centre(j);
+  const V e_x = lanes(ex[i], ex[j]), e_y = lanes(ey[i], ey[j]);
+  const V delta = splat(q.delta), unit = splat(q.unit);
+  V cx[3], cy[3];  // the cell centres (ix + d) δ and (iy + d) δ
+  for (int d = -1; d <= 1; ++d) {
+    cx[d + 1] = mul(lanes(ix[i] + d, ix[j] + d), delta);
+    cy[d + 1] = mul(lanes(iy[i] + d, iy[j] + d), delta);
+  }
+  V best = splat(kNone);
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int at = dy * GridMap::kTileSize + dx;
+      V mean_x, mean_y, empty;
+      cell_lanes(ci[at], cj[at], mean_x, mean_y, empty);
+      const V mx = sub(add(cx[dx + 1], mul(mean_x, unit)), e_x);
+      const V my = sub(add(cy[dy + 1], mul(mean_y, unit)), e_y);
+      best = min_occupied(best, add(mul(mx, mx), mul(my, my)), empty);
+    }
+  }
+  double d2[2];
+  store(d2, best);
+  out[i] = d2[0];
+  out[j] = d2[1];
+}
+
+// Endpoints two at a time; then the beams whose 3x3 window lies in one tile
+// in pairs (window_pair), the others with search().
+void lanes_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
+  const bool pairs = q.w.kernel_size == 1 && !q.w.free_cell_check;
+  double ex[kBlock], ey[kBlock];
+  int ix[kBlock], iy[kBlock];
+  size_t fast[kBlock];
+  for (size_t i0 = 0; i0 < n; i0 += kBlock) {
+    const BeamPoint* b = beams + i0;
+    double* o = out + i0;
+    const size_t m = std::min(kBlock, n - i0);
+    endpoints_lanes(q, b, m, ex, ey, ix, iy);
+    size_t nf = 0;
+    for (size_t i = 0; i < m; ++i) {
+      if (pairs && window_in_tile(ix[i] & kMask, iy[i] & kMask, 1))
+        fast[nf++] = i;
+      else
+        o[i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
+    }
+    size_t f = 0;
+    for (; f + 2 <= nf; f += 2) window_pair(q, ex, ey, ix, iy, fast[f], fast[f + 1], o);
+    if (f < nf) {
+      const size_t i = fast[f];
+      o[i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+#if RBPF_BEAM_SSE2
+const char* const kBeamScoreIsa = "sse2";
+#elif RBPF_BEAM_NEON
+const char* const kBeamScoreIsa = "neon";
+#else
+const char* const kBeamScoreIsa = "scalar";
+#endif
+
+void beam_best_d2(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
+                  const BeamPoint* beams, size_t n, double* out) {
+#if RBPF_BEAM_SSE2 || RBPF_BEAM_NEON
+  lanes_all(search_of(map, frame, window), beams, n, out);
+#else
+  scalar_all(search_of(map, frame, window), beams, n, out);
+#endif
+}
+
+void beam_best_d2_scalar(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
+                         const BeamPoint* beams, size_t n, double* out) {
+  scalar_all(search_of(map, frame, window), beams, n, out);
+}
+
+}  // namespace rbpf
