@@ -11,7 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 # Measured values (times, RSS, thread counts) are expected to differ.
 strip_measured() {
   sed -e '/"time_s": {/,/}/d' -e '/"update_ms": {/,/}/d' -e '/peak_rss_bytes/d' \
-      -e '/"threads"/d' "$1"
+      -e '/"rss_trace": {/,/^  }/d' -e '/"threads"/d' "$1"
 }
 run() {  # run NAME BIN THREADS
   "$2" map "$tmp/office.clf" --out "$tmp/$1" --particles 16 --threads "$3" --seed 4 \

@@ -40,6 +40,9 @@ def main():
     if len(rows) < 2:
         sys.exit("%s: fewer than 2 memory samples" % a.summary)
     col = {c: [r[i] for r in rows] for i, c in enumerate(cols)}
+    rss = s.get("rss_trace", {})
+    if rss.get("update") == col["update"]:
+        col["rss_bytes"] = rss["rss_bytes"]
     upd = col["update"]
     series = [("RSS", "rss_bytes", "tab:red"), ("filter total", "filter_bytes", "tab:blue"),
               ("map tiles", "map_bytes", "tab:green"), ("trajectory + scans", "trajectory_bytes", "tab:orange")]

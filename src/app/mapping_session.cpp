@@ -79,15 +79,17 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                         {"particle_changes", changes},
                         {"over_budget_with_one_particle", s.over_budget_with_one_particle}};
   nlohmann::json trace = nlohmann::json::array();
-  for (size_t i = 0; i < s.memory_trace.size(); ++i) {
-    const MemorySample& ms = s.memory_trace[i];
-    trace.push_back({ms.update, ms.particles, ms.filter_bytes, ms.map_bytes, ms.trajectory_bytes,
-                     i < rss_trace_.size() ? rss_trace_[i] : 0, ms.map_area_m2});
-  }
+  for (const MemorySample& ms : s.memory_trace)
+    trace.push_back({ms.update, ms.particles, ms.filter_bytes, ms.map_bytes, ms.trajectory_bytes, ms.map_area_m2});
   j["memory_trace"] = {
-      {"columns",
-       {"update", "particles", "filter_bytes", "map_bytes", "trajectory_bytes", "rss_bytes", "map_area_m2"}},
+      {"columns", {"update", "particles", "filter_bytes", "map_bytes", "trajectory_bytes", "map_area_m2"}},
       {"rows", trace}};
+  // The RSS at the same samples: measured, so it differs from run to run
+  // (kept apart from the trace, which is identical for any thread count).
+  nlohmann::json rss_updates = nlohmann::json::array();
+  for (size_t i = 0; i < s.memory_trace.size() && i < rss_trace_.size(); ++i)
+    rss_updates.push_back(s.memory_trace[i].update);
+  j["rss_trace"] = {{"update", rss_updates}, {"rss_bytes", rss_trace_}};
   if (publisher_) {
     nlohmann::json channels = nlohmann::json::object();
     size_t bytes = 0;
