@@ -83,3 +83,8 @@ target_include_directories(rbpf_lcm PUBLIC ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)
 target_link_libraries(rbpf_lcm PUBLIC rbpf_core rbpf_lcmtypes Threads::Threads PRIVATE ZLIB::ZLIB)
 install(FILES ${RBPF_LCM_TYPES} DESTINATION share/rbpf-slam/lcmtypes)
+# UBSan's vptr and alignment checks misreport LCM 1.3.1's own subscription
+# callbacks (lcm-cpp-impl.hpp's cb_func calling the handler through a
+# pointer to member): off in the files that instantiate them. No effect
+# without -fsanitize; ASan and the other UBSan checks stay on.
+set_source_files_properties(live_input.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr,alignment")
