@@ -81,11 +81,10 @@ void run_live(LiveArgs a) {
                                 {"rejected_messages", s.rejected}};
   session.finish(a.out_dir, scans, counters_of(s));
   if (!a.slam.quiet) {
-    const FilterStats& f = session.filter().stats();
-    std::printf("%lld laser messages, %lld dropped while busy, %lld rejected; %zu updates\n",
+    std::printf("%lld laser messages, %lld dropped while busy, %lld rejected\n",
                 static_cast<long long>(s.laser_messages), static_cast<long long>(s.dropped),
-                static_cast<long long>(s.rejected), f.updates);
-    std::printf("wrote %s/{map.pgm,map.yaml,map.png,trajectory.txt,summary.json}\n", a.out_dir.c_str());
+                static_cast<long long>(s.rejected));
+    session.print_outcome(a.out_dir);
   }
 }
 

@@ -71,14 +71,7 @@ void run_map(const MapArgs& a) {
   counters.messages_rejected = static_cast<int64_t>(rs.malformed);
   session.finish(a.out_dir, scans, counters);
 
-  if (!a.slam.quiet) {
-    const FilterStats& s = session.filter().stats();
-    std::printf("%zu scans, %zu updates, %zu resamplings (%.2f ms per update), %zu particles at the end\n",
-                s.scans, s.updates, s.resamplings,
-                s.updates ? 1e3 * s.total_update_s / static_cast<double>(s.updates) : 0.0,
-                session.filter().particles().size());
-    std::printf("wrote %s/{map.pgm,map.yaml,map.png,trajectory.txt,summary.json}\n", a.out_dir.c_str());
-  }
+  if (!a.slam.quiet) session.print_outcome(a.out_dir);
 }
 
 }  // namespace

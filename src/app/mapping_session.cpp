@@ -121,4 +121,13 @@ void MappingSession::finish(const std::string& out_dir, const nlohmann::json& so
     throw std::runtime_error("cannot write " + (dir / "summary.json").string());
 }
 
+void MappingSession::print_outcome(const std::string& out_dir) const {
+  const FilterStats& s = filter_.stats();
+  std::printf("%zu scans, %zu updates, %zu resamplings (%.2f ms per update), %zu particles at the end\n",
+              s.scans, s.updates, s.resamplings,
+              s.updates ? 1e3 * s.total_update_s / static_cast<double>(s.updates) : 0.0,
+              filter_.particles().size());
+  std::printf("wrote %s/{map.pgm,map.yaml,map.png,trajectory.txt,summary.json}\n", out_dir.c_str());
+}
+
 }  // namespace rbpf

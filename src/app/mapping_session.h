@@ -33,6 +33,9 @@ class MappingSession {
   // filter's. Throws if there was no scan at all.
   void finish(const std::string& out_dir, const nlohmann::json& source_summary, NodeCounters counters = {});
 
+  // Prints the filter's totals and the files finish() wrote, to stdout.
+  void print_outcome(const std::string& out_dir) const;
+
  private:
   nlohmann::json summary_json(const nlohmann::json& source_summary, double wall_s) const;
   NodeCounters with_rss(NodeCounters counters) const;

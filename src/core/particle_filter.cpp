@@ -238,8 +238,7 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
         allocate_counted<TrajectoryNode>(node_memory_.get(), particles_[i].pose, update_, scan,
                                          particles_[i].node);
   }
-  const std::vector<double> w =
-      normalize_log_weights(log_weights, 1.0 / (config_.ogain * static_cast<double>(n)));
+  const std::vector<double> w = normalize_log_weights(log_weights, weight_gain());
   stats_.last_neff = effective_sample_size(w);
   stats_.phases.weighting_s += seconds_since(t0);
 
@@ -281,6 +280,16 @@ void ParticleFilter::integrate(const ScanPoints& points) {
       p.map.add_endpoint(lp.x + c * b.x - s * b.y, lp.y + s * b.x + c * b.y);
   }
   stats_.phases.map_update_s += seconds_since(t0);
+}
+
+double ParticleFilter::weight_gain() const {
+  return 1.0 / (config_.ogain * static_cast<double>(std::max<size_t>(1, particles_.size())));
+}
+
+std::vector<double> ParticleFilter::weights() const {
+  std::vector<double> log_weights(particles_.size());
+  for (size_t i = 0; i < particles_.size(); ++i) log_weights[i] = particles_[i].log_weight;
+  return normalize_log_weights(log_weights, weight_gain());
 }
 
 size_t ParticleFilter::best_index() const {

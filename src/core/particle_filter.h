@@ -115,6 +115,11 @@ class ParticleFilter {
   bool process(const LaserScan& input);
 
   const std::vector<Particle>& particles() const { return particles_; }
+  // The particles' normalised importance weights, as resampling sees them
+  // (normalize_log_weights with weight_gain()); they sum to 1.
+  std::vector<double> weights() const;
+  // The gain applied to the log weights: 1 / (ogain N), GMapping's smoothing.
+  double weight_gain() const;
   // The particle with the highest lineage likelihood (GMapping's best particle).
   size_t best_index() const;
   // The best particle's path, one pose for every scan given so far: its pose

@@ -16,22 +16,6 @@
 #include "rbpf_lcm/slam_status_t.hpp"
 
 namespace rbpf {
-namespace {
-
-// Normalised weights of the particles (exp of the log weights since the last
-// resampling).
-std::vector<double> normalised_weights(const std::vector<Particle>& particles) {
-  std::vector<double> w(particles.size(), 0.0);
-  if (particles.empty()) return w;
-  double max_lw = -INFINITY;
-  for (const Particle& p : particles) max_lw = std::max(max_lw, p.log_weight);
-  double sum = 0.0;
-  for (size_t i = 0; i < particles.size(); ++i) sum += w[i] = std::exp(particles[i].log_weight - max_lw);
-  for (double& x : w) x /= sum;
-  return w;
-}
-
-}  // namespace
 
 SlamPublisher::SlamPublisher(const PublishOptions& options)
     : options_(options), lcm_(std::make_unique<lcm::LCM>(options.lcm_url)), tiler_(options.tile_size_cells) {
@@ -68,7 +52,7 @@ void SlamPublisher::on_update(const ParticleFilter& filter, const NodeCounters& 
   last_update_ = s.updates;
   const int64_t utime = utime_of_last_scan(filter);
   const std::vector<Particle>& ps = filter.particles();
-  const std::vector<double> w = normalised_weights(ps);
+  const std::vector<double> w = filter.weights();
 
   // Best pose, with the weighted spread of the set as covariance.
   const Pose2 best = ps[filter.best_index()].pose;

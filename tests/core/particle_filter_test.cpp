@@ -311,6 +311,34 @@ TEST(ParticleFilterTest, SameSeedSameRunOtherSeedOtherRun) {
 }
 
 
+TEST(ParticleFilterTest, WeightsAreTheNormalisedSmoothedLogWeights) {
+  SlamConfig c = small_config();
+  c.particles = 5;
+  c.ogain = 2.0;
+  ParticleFilter f(c);
+  const std::vector<LaserScan> scans = straight_run(13);
+  for (size_t i = 0; i < scans.size(); ++i) f.process(scans[i]);
+  ASSERT_EQ(5u, f.particles().size());
+  EXPECT_DOUBLE_EQ(1.0 / (2.0 * 5.0), f.weight_gain());
+  // w_i = exp(g (l_i - max l)) / Σ_j exp(g (l_j - max l)), g = 1 / (ogain N).
+  double max_l = -std::numeric_limits<double>::infinity();
+  for (const Particle& p : f.particles()) max_l = std::max(max_l, p.log_weight);
+  std::vector<double> expected;
+  double sum = 0.0;
+  for (const Particle& p : f.particles()) sum += expected.emplace_back(std::exp(0.1 * (p.log_weight - max_l)));
+  std::set<double> distinct;
+  for (const Particle& p : f.particles()) distinct.insert(p.log_weight);
+  ASSERT_GT(distinct.size(), 1u) << "the weights must differ for the check to mean something";
+  const std::vector<double> w = f.weights();
+  ASSERT_EQ(5u, w.size());
+  double total = 0.0;
+  for (size_t i = 0; i < w.size(); ++i) {
+    EXPECT_NEAR(expected[i] / sum, w[i], 1e-15) << i;
+    total += w[i];
+  }
+  EXPECT_NEAR(1.0, total, 1e-15);
+}
+
 TEST(ParticleFilterTest, ResampledChildrenShareTheTilesTheyDidNotChange) {
   // The robot turns in place at the room's centre with a narrow (±0.3 rad)
   // laser, so each update writes only the wall tiles in front of it and the
