@@ -22,4 +22,21 @@ std::vector<const TrajectoryNode*> lineage(const TrajectoryNode* leaf) {
   return path;
 }
 
+const TrajectoryNode* common_ancestor(const std::vector<const TrajectoryNode*>& leaves) {
+  if (leaves.empty()) return nullptr;
+  std::vector<const TrajectoryNode*> front = leaves;
+  for (;;) {
+    int latest = -1;
+    bool all_same = true;
+    for (const TrajectoryNode* n : front) {
+      if (!n) return nullptr;
+      latest = std::max(latest, n->update);
+      all_same = all_same && n == front.front();
+    }
+    if (all_same) return front.front();
+    for (const TrajectoryNode*& n : front)
+      if (n->update == latest) n = n->parent.get();
+  }
+}
+
 }  // namespace rbpf

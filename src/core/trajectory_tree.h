@@ -34,4 +34,11 @@ struct TrajectoryNode {
 // The path from the root to `leaf`, root first.
 std::vector<const TrajectoryNode*> lineage(const TrajectoryNode* leaf);
 
+// The most recent node on the path of every leaf (the particles' most recent
+// common ancestor; a leaf itself when it lies on every other leaf's path), or null when
+// `leaves` is empty, holds a null, or the leaves share no node. Updates
+// grow along a path, so the walk steps back the leaves with the latest update
+// until they meet: O(total path length) at worst.
+const TrajectoryNode* common_ancestor(const std::vector<const TrajectoryNode*>& leaves);
+
 }  // namespace rbpf

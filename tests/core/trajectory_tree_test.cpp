@@ -61,6 +61,29 @@ TEST(TrajectoryTreeTest, SiblingsShareTheirAncestry) {
   EXPECT_EQ(a.get(), lineage(c.get())[1]);
 }
 
+TEST(TrajectoryTreeTest, CommonAncestorOfATree) {
+  // root(0) - a(1) - b(2) - c(3)        (c's parent is b, and so on)
+  //              a(1) - d(2) - e(3) - f(4)
+  //  other(0)  (another tree)
+  const NodePtr root = node(0.0, 0, nullptr);
+  const NodePtr a = node(1.0, 1, root);
+  const NodePtr b = node(2.0, 2, a);
+  const NodePtr c = node(3.0, 3, b);
+  const NodePtr d = node(2.5, 2, a);
+  const NodePtr e = node(3.5, 3, d);
+  const NodePtr f = node(4.5, 4, e);
+  const NodePtr other = node(9.0, 0, nullptr);
+  EXPECT_EQ(a.get(), common_ancestor({c.get(), e.get()}));
+  EXPECT_EQ(a.get(), common_ancestor({c.get(), f.get()}));  // leaves at different depths
+  EXPECT_EQ(a.get(), common_ancestor({b.get(), f.get(), e.get()}));
+  EXPECT_EQ(e.get(), common_ancestor({e.get(), f.get()}));   // e is on f's path: e itself
+  EXPECT_EQ(c.get(), common_ancestor({c.get(), c.get()}));
+  EXPECT_EQ(f.get(), common_ancestor({f.get()}));
+  EXPECT_EQ(nullptr, common_ancestor({}));
+  EXPECT_EQ(nullptr, common_ancestor({c.get(), nullptr}));
+  EXPECT_EQ(nullptr, common_ancestor({c.get(), other.get()}));
+}
+
 TEST(TrajectoryTreeTest, ADeadLineageIsReleased) {
   std::weak_ptr<const TrajectoryNode> weak_root, weak_mid;
   NodePtr leaf;

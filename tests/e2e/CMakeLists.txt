@@ -22,9 +22,13 @@ function(rbpf_program var target)
 endfunction()
 rbpf_program(cli_binary rbpf-slam)
 rbpf_program(carmen2lcm_binary carmen2lcm)
+rbpf_program(spread_binary particle-spread)
 add_test(NAME cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${cli_binary})
 set_tests_properties(cli_test PROPERTIES LABELS e2e)
+add_test(NAME particle_spread_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/particle_spread_test.sh ${cli_binary} ${spread_binary})
+set_tests_properties(particle_spread_test PROPERTIES LABELS e2e)
 
 # The LCM bridge end to end: publisher -> monitor (tools/rbpf-monitor, on the
 # host's Python even for a cross build), and an LCM log replayed into `live`.
