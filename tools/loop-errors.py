@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""Where a trajectory's error comes from: the Kümmerle et al. (2009) mean
+translational error split by the loops the relations span.
+
+  tools/loop-errors.py RELATIONS TRAJECTORY... --loop NAME:LEAVE_S:RETURN_S ...
+
+A relation whose earlier time is before LEAVE_S and whose later time is after
+RETURN_S (seconds since the trajectory's first pose) spans that loop: its
+error is large exactly when the loop was not closed. Each relation counts for
+the first loop it spans, else for "rest". The columns are contributions to
+the mean (sum of the group's errors / all relations), so they add up to it.
+Poses are the nearest in time to each relation's times, within 0.5 s, as
+`rbpf-slam eval` takes them; the mean equals eval's.
+"""
+import argparse
+import bisect
+import math
+import sys
+
+
+def read_trajectory(path):
+    rows = []
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            parts = line.split()
+            if not parts or parts[0].startswith("#"):
+                continue
+            try:
+                rows.append(tuple(float(v) for v in parts[:4]))
+            except ValueError:
+                sys.exit(f"{path}:{n}: expected 'timestamp x y theta', got {line.strip()!r}")
+    rows.sort()
+    return rows
+
+
+def read_relations(path):
+    out = []
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            parts = line.split()
+            if not parts or parts[0].startswith("#"):
+                continue
+            if len(parts) < 8:
+                sys.exit(f"{path}:{n}: expected 't1 t2 x y z roll pitch yaw'")
+            v = [float(p) for p in parts[:8]]
+            out.append((v[0], v[1], v[2], v[3], v[7]))
+    return out
+
+
+def between(a, b):
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (c * dx + s * dy, -s * dx + c * dy, b[2] - a[2])
+
+
+def nearest(times, rows, t, max_offset_s=0.5):
+    i = bisect.bisect_left(times, t)
+    best = min((j for j in (i - 1, i) if 0 <= j < len(rows)), key=lambda j: abs(times[j] - t))
+    return rows[best][1:] if abs(times[best] - t) <= max_offset_s else None
+
+
+def parse_loop(text):
+    try:
+        name, leave, back = text.split(":")
+        return name, float(leave), float(back)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--loop wants NAME:LEAVE_S:RETURN_S, got {text!r}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("relations")
+    ap.add_argument("trajectories", nargs="+")
+    ap.add_argument("--loop", type=parse_loop, action="append", default=[])
+    a = ap.parse_args()
+    relations = read_relations(a.relations)
+    names = [n for n, _, _ in a.loop] + ["rest"]
+    print("| trajectory | matched | mean [m] | " + " | ".join(names) + " |")
+    print("|---|---|---|" + "---|" * len(names))
+    for path in a.trajectories:
+        rows = read_trajectory(path)
+        if not rows:
+            sys.exit(f"{path}: no poses")
+        times = [r[0] for r in rows]
+        t0 = times[0]
+        sums = [0.0] * len(names)
+        counts = [0] * len(names)
+        matched = 0
+        for t1, t2, x, y, _yaw in relations:
+            p1, p2 = nearest(times, rows, t1), nearest(times, rows, t2)
+            if p1 is None or p2 is None:
+                continue
+            d = between(p1, p2)
+            err = math.hypot(d[0] - x, d[1] - y)  # |δ.xy - δ*.xy|
+            matched += 1
+            lo, hi = min(t1, t2) - t0, max(t1, t2) - t0
+            k = next((i for i, (_, leave, back) in enumerate(a.loop) if lo < leave and hi > back), len(a.loop))
+            sums[k] += err
+            counts[k] += 1
+        if not matched:
+            sys.exit(f"{path}: no relation matched a pose")
+        cells = [f"{s / matched:.3f} ({c})" for s, c in zip(sums, counts)]
+        print(f"| {path} | {matched} | {sum(sums) / matched:.3f} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
