@@ -68,6 +68,7 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
   j["memory"] = {{"peak_rss_bytes", peak_rss_bytes()},
                  {"filter_bytes", m.total_bytes()},
                  {"unique_tiles", m.unique_tiles},
+                 {"unique_blocks", m.unique_blocks},
                  {"tile_bytes", m.tile_bytes},
                  {"tile_index_bytes", m.tile_index_bytes},
                  {"trajectory_nodes", m.trajectory_nodes},

@@ -9,11 +9,12 @@ namespace rbpf {
 
 const MapCell GridMap::kEmptyCell{};
 
-GridMap::GridMap(double delta_m, MemoryCounter* counter)
+GridMap::GridMap(double delta_m, MemoryCounter* tile_counter, MemoryCounter* block_counter)
     : delta_m_(delta_m),
       inv_delta_(1.0 / delta_m),
       mean_unit_m_(delta_m / MapCell::kMeanScale),
-      counter_(counter) {}
+      tile_counter_(tile_counter),
+      block_counter_(block_counter) {}
 
 void GridMap::add_endpoint(double x, double y) {
   const int ix = world_to_cell(x), iy = world_to_cell(y);
@@ -31,50 +32,72 @@ void GridMap::add_endpoint(double x, double y) {
   update(c.mean_y, y - cell_centre(iy));
 }
 
-GridMap::Tile& GridMap::writable_tile(int ix, int iy) {
-  const int tx = ix >> kTileBits, ty = iy >> kTileBits;
-  grow_to_include(tx, ty);
-  std::shared_ptr<Tile>& slot =
-      tiles_[static_cast<size_t>(ty - tile_y0_) * tiles_w_ + (tx - tile_x0_)];
+namespace {
+
+// Makes `slot` this map's own: allocated if empty, cloned if another map
+// shares it (copy on write). A sole owner orders its writes after any other
+// former owner's last reads.
+template <typename T>
+T& own(std::shared_ptr<T>& slot, MemoryCounter* counter) {
   if (!slot)
-    slot = allocate_counted<Tile>(counter_);
-  else if (slot.use_count() > 1)  // shared with another particle: copy on write
-    slot = allocate_counted<Tile>(counter_, *slot);
-  else  // sole owner: order our writes after any other owner's last reads
+    slot = allocate_counted<T>(counter);
+  else if (slot.use_count() > 1)
+    slot = allocate_counted<T>(counter, *slot);
+  else
     std::atomic_thread_fence(std::memory_order_acquire);
   return *slot;
 }
 
-void GridMap::grow_to_include(int tx, int ty) {
-  if (tiles_w_ > 0 && tx >= tile_x0_ && tx < tile_x0_ + tiles_w_ && ty >= tile_y0_ &&
-      ty < tile_y0_ + tiles_h_)
+}  // namespace
+
+GridMap::Tile& GridMap::writable_tile(int ix, int iy) {
+  const int tx = ix >> kTileBits, ty = iy >> kTileBits;
+  const int bx = tx >> kBlockBits, by = ty >> kBlockBits;
+  grow_to_include(bx, by);
+  // The block first: once it is ours, its tile pointers are ours to change, and
+  // a tile it shares with another block (another map) is cloned below.
+  Block& block = own(blocks_[static_cast<size_t>(by - block_y0_) * blocks_w_ + (bx - block_x0_)],
+                     block_counter_);
+  return own(block.tiles[((ty & (kBlockSize - 1)) << kBlockBits) | (tx & (kBlockSize - 1))],
+             tile_counter_);
+}
+
+void GridMap::grow_to_include(int bx, int by) {
+  if (blocks_w_ > 0 && bx >= block_x0_ && bx < block_x0_ + blocks_w_ && by >= block_y0_ &&
+      by < block_y0_ + blocks_h_)
     return;
   // Grow with a margin so a robot driving in one direction re-allocates the
-  // index rarely (amortised O(1) per new tile row).
-  constexpr int kMargin = 4;
-  int x0 = tx - kMargin, x1 = tx + kMargin + 1, y0 = ty - kMargin, y1 = ty + kMargin + 1;
-  if (tiles_w_ > 0) {
-    x0 = std::min(x0, tile_x0_);
-    y0 = std::min(y0, tile_y0_);
-    x1 = std::max(x1, tile_x0_ + tiles_w_);
-    y1 = std::max(y1, tile_y0_ + tiles_h_);
+  // index rarely (amortised O(1) per new block row).
+  constexpr int kMargin = 1;
+  int x0 = bx - kMargin, x1 = bx + kMargin + 1, y0 = by - kMargin, y1 = by + kMargin + 1;
+  if (blocks_w_ > 0) {
+    x0 = std::min(x0, block_x0_);
+    y0 = std::min(y0, block_y0_);
+    x1 = std::max(x1, block_x0_ + blocks_w_);
+    y1 = std::max(y1, block_y0_ + blocks_h_);
   }
   const int w = x1 - x0, h = y1 - y0;
-  std::vector<std::shared_ptr<Tile>> grown(static_cast<size_t>(w) * h);
-  for (int y = 0; y < tiles_h_; ++y)
-    for (int x = 0; x < tiles_w_; ++x)
-      grown[static_cast<size_t>(y + tile_y0_ - y0) * w + (x + tile_x0_ - x0)] =
-          std::move(tiles_[static_cast<size_t>(y) * tiles_w_ + x]);
-  tiles_ = std::move(grown);
-  tile_x0_ = x0;
-  tile_y0_ = y0;
-  tiles_w_ = w;
-  tiles_h_ = h;
+  std::vector<std::shared_ptr<Block>> grown(static_cast<size_t>(w) * h);
+  for (int y = 0; y < blocks_h_; ++y)
+    for (int x = 0; x < blocks_w_; ++x)
+      grown[static_cast<size_t>(y + block_y0_ - y0) * w + (x + block_x0_ - x0)] =
+          std::move(blocks_[static_cast<size_t>(y) * blocks_w_ + x]);
+  blocks_ = std::move(grown);
+  block_x0_ = x0;
+  block_y0_ = y0;
+  blocks_w_ = w;
+  blocks_h_ = h;
 }
 
 size_t GridMap::tile_count() const {
   size_t n = 0;
-  for (const auto& t : tiles_) n += t != nullptr;
+  for_each_tile([&](const Tile*) { ++n; });
+  return n;
+}
+
+size_t GridMap::block_count() const {
+  size_t n = 0;
+  for_each_block([&](const Block*) { ++n; });
   return n;
 }
 

@@ -7,15 +7,20 @@
 // scan matcher scores a beam against that mean, which gives sub-cell accuracy.
 //
 // Cell (ix, iy) is centred on (ix, iy) * delta_m. The map is unbounded: tiles
-// of kTileSize² cells are created on first write, the tile index grows in any
-// direction as the robot explores, and reading outside it gives an empty cell.
+// of kTileSize² cells are created on first write and reading outside them gives
+// an empty cell. Tiles are found through two levels: a dense index of blocks
+// over the explored bounding box, growing in any direction as the robot
+// explores, and in each block the pointers of its kBlockSize² tiles.
 //
-// Copying a GridMap shares every tile (reference counts are atomic). The
-// first write to a shared tile clones it, so after resampling a child particle
-// owns only the tiles its own scans changed; the rest stay the parent's.
+// Copying a GridMap shares every block, and through them every tile
+// (reference counts are atomic). The first write into a shared block clones
+// the block (its tile pointers, 1 KiB), the first write to a shared tile
+// clones the tile, so after resampling a child particle owns only the blocks
+// and tiles its own scans changed; the rest stay the parent's. A particle
+// costs one block pointer per 8 x 8 tiles of the bounding box, not one per tile.
 // Thread-safety: distinct GridMap objects may be read and written from
-// different threads even when they share tiles; one GridMap is not safe to
-// write from two threads.
+// different threads even when they share blocks and tiles; one GridMap is not
+// safe to write from two threads.
 #pragma once
 
 #include <cmath>
@@ -40,12 +45,19 @@ class GridMap {
  public:
   static constexpr int kTileBits = 5;
   static constexpr int kTileSize = 1 << kTileBits;  // cells per tile side
+  static constexpr int kBlockBits = 3;
+  static constexpr int kBlockSize = 1 << kBlockBits;  // tiles per block side
   struct Tile {
     MapCell cells[kTileSize * kTileSize];
   };
+  struct Block {
+    std::shared_ptr<Tile> tiles[kBlockSize * kBlockSize];  // row-major; null: never written
+  };
 
-  // Tiles are counted in `counter` when given (it must outlive every copy).
-  explicit GridMap(double delta_m, MemoryCounter* counter = nullptr);
+  // Tiles are counted in `tile_counter`, blocks in `block_counter`, when
+  // given (each must outlive every copy).
+  explicit GridMap(double delta_m, MemoryCounter* tile_counter = nullptr,
+                   MemoryCounter* block_counter = nullptr);
 
   double delta_m() const { return delta_m_; }
   // floor(w / delta + 0.5), without a libm call on the hot path.
@@ -70,12 +82,15 @@ class GridMap {
   // The tile holding cell (ix, iy); nullptr where nothing was recorded. Its
   // cell (ix, iy) is cells[((iy & (kTileSize-1)) << kTileBits) | (ix & (kTileSize-1))].
   const Tile* tile_of(int ix, int iy) const {
-    const int tx = (ix >> kTileBits) - tile_x0_;
-    const int ty = (iy >> kTileBits) - tile_y0_;
-    if (static_cast<unsigned>(tx) >= static_cast<unsigned>(tiles_w_) ||
-        static_cast<unsigned>(ty) >= static_cast<unsigned>(tiles_h_))
+    const int tx = ix >> kTileBits, ty = iy >> kTileBits;
+    const int bx = (tx >> kBlockBits) - block_x0_;
+    const int by = (ty >> kBlockBits) - block_y0_;
+    if (static_cast<unsigned>(bx) >= static_cast<unsigned>(blocks_w_) ||
+        static_cast<unsigned>(by) >= static_cast<unsigned>(blocks_h_))
       return nullptr;
-    return tiles_[static_cast<size_t>(ty) * tiles_w_ + tx].get();
+    const Block* b = blocks_[static_cast<size_t>(by) * blocks_w_ + bx].get();
+    if (!b) return nullptr;
+    return b->tiles[((ty & (kBlockSize - 1)) << kBlockBits) | (tx & (kBlockSize - 1))].get();
   }
 
   // Records a laser endpoint at world (x, y): hits += 1, running mean updated.
@@ -83,31 +98,43 @@ class GridMap {
 
   // Memory accounting ------------------------------------------------------------
   size_t tile_count() const;                // tiles this map references
-  size_t index_bytes() const { return tiles_.capacity() * sizeof(tiles_[0]); }
+  size_t block_count() const;               // blocks this map references
+  // This map's own block index (the blocks and tiles are counted apart, once).
+  size_t index_bytes() const { return blocks_.capacity() * sizeof(blocks_[0]); }
   // Calls f(const Tile*) for each referenced tile (for de-duplicated counting).
   template <typename F>
   void for_each_tile(F&& f) const {
-    for (const auto& t : tiles_)
-      if (t) f(t.get());
+    for (const auto& b : blocks_)
+      if (b)
+        for (const auto& t : b->tiles)
+          if (t) f(t.get());
+  }
+  // Calls f(const Block*) for each referenced block.
+  template <typename F>
+  void for_each_block(F&& f) const {
+    for (const auto& b : blocks_)
+      if (b) f(b.get());
   }
   static constexpr size_t tile_bytes() { return sizeof(Tile); }
-  // Cells in the bounding box of the tile index (what a dense copy would need).
+  // Cells in the bounding box of the block index (what a dense copy would need).
   size_t extent_cells() const {
-    return static_cast<size_t>(tiles_w_) * tiles_h_ * kTileSize * kTileSize;
+    constexpr size_t kBlockCells = static_cast<size_t>(kBlockSize * kTileSize) * (kBlockSize * kTileSize);
+    return static_cast<size_t>(blocks_w_) * blocks_h_ * kBlockCells;
   }
 
  private:
   Tile& writable_tile(int ix, int iy);
-  void grow_to_include(int tx, int ty);
+  void grow_to_include(int bx, int by);
 
   static const MapCell kEmptyCell;
   double delta_m_;
   double inv_delta_;
   double mean_unit_m_;
-  MemoryCounter* counter_;
-  int tile_x0_ = 0, tile_y0_ = 0;  // tile coordinates of tiles_[0]
-  int tiles_w_ = 0, tiles_h_ = 0;
-  std::vector<std::shared_ptr<Tile>> tiles_;  // row-major, tiles_w_ * tiles_h_
+  MemoryCounter* tile_counter_;
+  MemoryCounter* block_counter_;
+  int block_x0_ = 0, block_y0_ = 0;  // block coordinates of blocks_[0]
+  int blocks_w_ = 0, blocks_h_ = 0;
+  std::vector<std::shared_ptr<Block>> blocks_;  // row-major, blocks_w_ * blocks_h_
 };
 
 }  // namespace rbpf

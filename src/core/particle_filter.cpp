@@ -159,7 +159,7 @@ void ParticleFilter::initialise(const std::shared_ptr<const LaserScan>& scan,
                                 const ScanPoints& points) {
   // The map frame is the odometry frame at the first scan, so maps and
   // trajectories line up with the raw odometry.
-  Particle first(config_.delta_m, tile_memory_.get());
+  Particle first(config_.delta_m, tile_memory_.get(), block_memory_.get());
   first.pose = scan->odometry;
   first.node = allocate_counted<TrajectoryNode>(node_memory_.get(), first.pose, 0, scan, nullptr);
   particles_.assign(1, first);
@@ -252,7 +252,7 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   RandomStream rng(config_.seed, kResamplingStream, static_cast<uint64_t>(update_));
   const std::vector<int> picked = low_variance_resample(w, count, rng.uniform());
   std::vector<Particle> next(static_cast<size_t>(count),
-                             Particle(config_.delta_m, tile_memory_.get()));
+                             Particle(config_.delta_m, tile_memory_.get(), block_memory_.get()));
 #pragma omp parallel for num_threads(threads_) schedule(static) if (count >= kParallelCopyMin)
   for (int i = 0; i < count; ++i) {
     Particle& p = next[static_cast<size_t>(i)];
@@ -370,6 +370,8 @@ FilterMemory ParticleFilter::memory() const {
   FilterMemory m;
   m.unique_tiles = static_cast<size_t>(tile_memory_->objects.load());
   m.tile_bytes = static_cast<size_t>(tile_memory_->bytes.load());
+  m.unique_blocks = static_cast<size_t>(block_memory_->objects.load());
+  m.tile_index_bytes = static_cast<size_t>(block_memory_->bytes.load());
   for (const Particle& p : particles_) m.tile_index_bytes += p.map.index_bytes();
   m.tile_index_bytes += particles_.capacity() * sizeof(Particle);
   m.trajectory_nodes = static_cast<size_t>(node_memory_->objects.load());

@@ -40,7 +40,8 @@ struct Particle {
   double lineage_log_likelihood = 0.0;  // Σ log p(z|x) over the whole path
   std::shared_ptr<const TrajectoryNode> node;
 
-  Particle(double delta_m, MemoryCounter* counter) : map(delta_m, counter) {}
+  Particle(double delta_m, MemoryCounter* tile_counter, MemoryCounter* block_counter)
+      : map(delta_m, tile_counter, block_counter) {}
 };
 
 // Wall-clock seconds spent in each step, summed over the run.
@@ -92,7 +93,8 @@ struct FilterStats {
 struct FilterMemory {
   size_t unique_tiles = 0;    // map tiles, each counted once however many particles share it
   size_t tile_bytes = 0;
-  size_t tile_index_bytes = 0;
+  size_t unique_blocks = 0;     // blocks of tile pointers, each counted once
+  size_t tile_index_bytes = 0;  // the blocks and every particle's block index
   size_t trajectory_nodes = 0;
   size_t trajectory_bytes = 0;  // nodes and the scans they keep
   size_t scan_record_bytes = 0;
@@ -156,9 +158,10 @@ class ParticleFilter {
 
   SlamConfig config_;
   int threads_;
-  // Live bytes of tiles and trajectory nodes; declared before everything that
+  // Live bytes of tiles, blocks and trajectory nodes; declared before everything that
   // holds them, so it is destroyed last.
   std::unique_ptr<MemoryCounter> tile_memory_ = std::make_unique<MemoryCounter>();
+  std::unique_ptr<MemoryCounter> block_memory_ = std::make_unique<MemoryCounter>();
   std::unique_ptr<MemoryCounter> node_memory_ = std::make_unique<MemoryCounter>();
   MotionModel motion_;
   ScanMatcher matcher_;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <memory>
 #include <set>
 
 namespace rbpf {
@@ -13,6 +15,12 @@ namespace {
 std::set<const GridMap::Tile*> tile_set(const GridMap& m) {
   std::set<const GridMap::Tile*> s;
   m.for_each_tile([&](const GridMap::Tile* t) { s.insert(t); });
+  return s;
+}
+
+std::set<const GridMap::Block*> block_set(const GridMap& m) {
+  std::set<const GridMap::Block*> s;
+  m.for_each_block([&](const GridMap::Block* b) { s.insert(b); });
   return s;
 }
 
@@ -186,6 +194,64 @@ TEST(GridMapTest, CopyOfACopyChainSharesUntilWritten) {
   EXPECT_EQ(&a.cell(0, 0), &c.cell(0, 0));
   EXPECT_EQ(&a.cell(60, 60), &b.cell(60, 60));
   EXPECT_NE(&a.cell(60, 60), &c.cell(60, 60));
+}
+
+TEST(GridMapTest, BlocksAreSharedAndClonedOnWriteToo) {
+  // A block is 8 x 8 tiles of 32 x 32 cells: 12.8 m at 5 cm. Cells (0, 0) and
+  // (100, 0) are in block (0, 0); cell (1000, 0) (50 m) is in block (3, 0).
+  GridMap original(0.05);
+  EXPECT_EQ(256, GridMap::kBlockSize * GridMap::kTileSize);
+  original.add_endpoint(0.0, 0.0);
+  original.add_endpoint(5.0, 0.0);
+  original.add_endpoint(50.0, 0.0);
+  ASSERT_EQ(3u, original.tile_count());
+  ASSERT_EQ(2u, original.block_count());
+  const std::set<const GridMap::Block*> blocks_before = block_set(original);
+  const std::set<const GridMap::Tile*> tiles_before = tile_set(original);
+
+  GridMap copy = original;
+  EXPECT_EQ(blocks_before, block_set(copy));  // a copy shares the blocks themselves
+
+  // A write in block (0, 0) clones that block (the copy's pointers only) and
+  // the tile written; the block's other tile and block (3, 0) stay shared.
+  copy.add_endpoint(0.0, 0.0);
+  EXPECT_EQ(blocks_before, block_set(original));
+  const std::set<const GridMap::Block*> blocks_after = block_set(copy);
+  ASSERT_EQ(2u, blocks_after.size());
+  EXPECT_EQ(1u, blocks_after.count(*std::next(blocks_before.begin(), 0)) +
+                    blocks_after.count(*std::next(blocks_before.begin(), 1)));
+  EXPECT_EQ(&original.cell(100, 0), &copy.cell(100, 0));    // same block, unwritten tile
+  EXPECT_EQ(&original.cell(1000, 0), &copy.cell(1000, 0));  // other block
+  EXPECT_NE(&original.cell(0, 0), &copy.cell(0, 0));
+  EXPECT_EQ(2u, copy.cell(0, 0).hits);
+  EXPECT_EQ(1u, original.cell(0, 0).hits);
+  EXPECT_EQ(tiles_before, tile_set(original));
+
+  // The copy now owns its block (0, 0): writing the tile it still shares
+  // there clones that tile, not the block again.
+  copy.add_endpoint(5.0, 0.0);
+  EXPECT_EQ(blocks_after, block_set(copy));
+  EXPECT_NE(&original.cell(100, 0), &copy.cell(100, 0));
+  EXPECT_EQ(1u, original.cell(100, 0).hits);
+  EXPECT_EQ(2u, copy.cell(100, 0).hits);
+}
+
+TEST(GridMapTest, AMapOwnsOneBlockPointerPerBlockOfItsExtent) {
+  // 100 m x 100 m explored: (100 m / 12.8 m rounded up, plus the margin)^2 block
+  // pointers, however many tiles there are; a dense tile index would hold
+  // one pointer per 1.6 m tile instead (about 64 times as many).
+  GridMap m(0.05);
+  for (int i = 0; i <= 100; ++i) {
+    m.add_endpoint(i * 1.0, 0.0);
+    m.add_endpoint(0.0, i * 1.0);
+    m.add_endpoint(i * 1.0, 100.0);
+    m.add_endpoint(100.0, i * 1.0);
+  }
+  const size_t tiles = m.tile_count();
+  EXPECT_GE(tiles, 4u * 62);  // the square's outline, tile by tile
+  const size_t pointers = m.index_bytes() / sizeof(std::shared_ptr<GridMap::Block>);
+  EXPECT_LE(pointers, 12u * 12u);  // blocks -1..8 each way, with growth slack
+  EXPECT_GE(m.extent_cells(), 2000u * 2000u);
 }
 
 }  // namespace
