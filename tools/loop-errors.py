@@ -18,33 +18,27 @@ import math
 import sys
 
 
-def read_trajectory(path):
-    rows = []
+def numeric_rows(path, fields, expected):
+    """The first `fields` numbers of each line that is not blank or a # comment."""
     with open(path) as f:
         for n, line in enumerate(f, 1):
             parts = line.split()
             if not parts or parts[0].startswith("#"):
                 continue
             try:
-                rows.append(tuple(float(v) for v in parts[:4]))
+                if len(parts) < fields:
+                    raise ValueError
+                yield [float(v) for v in parts[:fields]]
             except ValueError:
-                sys.exit(f"{path}:{n}: expected 'timestamp x y theta', got {line.strip()!r}")
-    rows.sort()
-    return rows
+                sys.exit(f"{path}:{n}: expected '{expected}', got {line.strip()!r}")
+
+
+def read_trajectory(path):
+    return sorted(tuple(v) for v in numeric_rows(path, 4, "timestamp x y theta"))
 
 
 def read_relations(path):
-    out = []
-    with open(path) as f:
-        for n, line in enumerate(f, 1):
-            parts = line.split()
-            if not parts or parts[0].startswith("#"):
-                continue
-            if len(parts) < 8:
-                sys.exit(f"{path}:{n}: expected 't1 t2 x y z roll pitch yaw'")
-            v = [float(p) for p in parts[:8]]
-            out.append((v[0], v[1], v[2], v[3], v[7]))
-    return out
+    return [(v[0], v[1], v[2], v[3], v[7]) for v in numeric_rows(path, 8, "t1 t2 x y z roll pitch yaw")]
 
 
 def between(a, b):

@@ -231,14 +231,9 @@ MotionPrior ParticleFilter::motion_prior(const Particle& p) const {
 void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& scan) {
   Clock::time_point t0 = Clock::now();
   const size_t n = particles_.size();
-  std::vector<double> log_weights(n);
-  for (size_t i = 0; i < n; ++i) {
-    log_weights[i] = particles_[i].log_weight;
-    particles_[i].node =
-        allocate_counted<TrajectoryNode>(node_memory_.get(), particles_[i].pose, update_, scan,
-                                         particles_[i].node);
-  }
-  const std::vector<double> w = normalize_log_weights(log_weights, weight_gain());
+  for (Particle& p : particles_)
+    p.node = allocate_counted<TrajectoryNode>(node_memory_.get(), p.pose, update_, scan, p.node);
+  const std::vector<double> w = weights();
   stats_.last_neff = effective_sample_size(w);
   stats_.phases.weighting_s += seconds_since(t0);
 

@@ -4,13 +4,7 @@
 # Usage: loop_errors_test.sh PATH/TO/tools/loop-errors.py
 set -u
 tool=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-check() {  # check "description" command...
-  local what=$1; shift
-  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check.sh"
 # Poses at t = 100, 101, 110 s; the robot believes it went 1 m, then 2 m more.
 printf '100 0 0 0\n101 1 0 0\n110 3 0 0\n' > "$tmp/traj.txt"
 # Truth: 1 m (error 0), 0 -> 10 s: 2 m (error 1), 1 -> 10 s: 1 m at 90 deg left
@@ -34,5 +28,4 @@ check "... saying what it wants" grep -q 'NAME:LEAVE_S:RETURN_S' "$tmp/err.txt"
 printf '100 0 0 zero\n' > "$tmp/badtraj.txt"
 python3 "$tool" "$tmp/rel.txt" "$tmp/badtraj.txt" > /dev/null 2> "$tmp/err2.txt"
 check "a malformed trajectory line fails, naming file and line" grep -q 'badtraj.txt:1:' "$tmp/err2.txt"
-echo "$failures failure(s)"
-test "$failures" -eq 0
+finish

@@ -6,13 +6,7 @@
 set -u
 bin=$1
 spread=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-check() {  # check "description" command...
-  local what=$1; shift
-  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check.sh"
 
 "$bin" simulate --out "$tmp/office.clf" --duration 120 > /dev/null 2>&1
 "$spread" "$tmp/office.clf" --relations "$tmp/office.relations" --every 40 --particles 6 --threads 2 \
@@ -40,5 +34,4 @@ check "a bad parameter fails with its message" grep -q 'particles' "$tmp/err3.tx
 check "a log without scans fails" test $? -eq 1
 check "... saying so" grep -q 'no laser scan' "$tmp/err4.txt"
 
-echo "$failures failure(s)"
-test "$failures" -eq 0
+finish
