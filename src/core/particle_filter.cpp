@@ -193,7 +193,9 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points) {
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) reduction(+ : unmatched)
   for (int i = 0; i < n; ++i) {
     Particle& p = particles_[static_cast<size_t>(i)];
-    const MatchResult m = matcher_.match(p.map, p.pose, points);
+    const MatchResult m = config_.match_from_odometry
+                              ? matcher_.match_best_of(p.map, {p.pose, motion_prior(p).mean}, points)
+                              : matcher_.match(p.map, p.pose, points);
     if (m.score > config_.minimum_score)
       p.pose = m.pose;
     else

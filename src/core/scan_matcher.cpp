@@ -114,4 +114,19 @@ MatchResult ScanMatcher::match(const GridMap& map, const Pose2& initial,
   return r;
 }
 
+MatchResult ScanMatcher::match_best_of(const GridMap& map, std::initializer_list<Pose2> starts,
+                                       const ScanPoints& scan) const {
+  MatchResult best;
+  int evaluations = 0;
+  bool first = true;
+  for (const Pose2& start : starts) {
+    const MatchResult r = match(map, start, scan);
+    evaluations += r.evaluations;
+    if (first || r.score > best.score) best = r;
+    first = false;
+  }
+  best.evaluations = evaluations;
+  return best;
+}
+
 }  // namespace rbpf

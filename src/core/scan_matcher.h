@@ -20,8 +20,13 @@
 // and y and ±astep in θ, moves to the best neighbour while the score improves,
 // and halves the steps when it stops improving, `iterations` times. It never
 // fails: "no match" is a score of 0, and the caller keeps the prior pose when
-// the score is not above minimum_score.
+// the score is not above minimum_score. match_best_of() climbs from each of
+// several starts and keeps the highest score: a climber that starts outside
+// the right optimum's basin (a window of ±kernel cells around each endpoint)
+// stops at a worse one, and a second start elsewhere gives it another chance.
 #pragma once
+
+#include <initializer_list>
 
 #include "core/grid_map.h"
 #include "core/pose.h"
@@ -64,6 +69,11 @@ class ScanMatcher {
 
   // Hill climbing from `initial` (GMapping's ScanMatcher::optimize).
   MatchResult match(const GridMap& map, const Pose2& initial, const ScanPoints& scan) const;
+
+  // match() from each start in turn; the result of the highest score (the
+  // earliest start among equal scores), with the evaluations of all climbs.
+  MatchResult match_best_of(const GridMap& map, std::initializer_list<Pose2> starts,
+                            const ScanPoints& scan) const;
 
  private:
   template <bool kLikelihood>

@@ -49,6 +49,11 @@ struct SlamConfig {
   int lskip = 0;                // use every (lskip+1)-th beam
   double minimum_score = 0.0;   // below: keep the odometry pose
   bool free_cell_check = false; // match only cells with free space in front (see ScanMatcher)
+  // Also climb from the particle's odometry prediction x_{t-1} ⊕ u_t (its pose
+  // at its last update moved by the odometry since, without the sampled noise)
+  // and keep the higher score (ScanMatcher::match_best_of). Twice the matching
+  // time; docs/LOOP-CLOSURE.md has what it does on MIT Killian Court.
+  bool match_from_odometry = false;
 
   // --- improved proposal (Eq. 9-12): sample around the mode, draw from N(μ, Σ) ---
   bool improved_proposal = false;

@@ -271,6 +271,30 @@ TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResult) {
   }
 }
 
+TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResultWhenMatchingFromOdometryToo) {
+  SlamConfig c = small_config();
+  c.particles = 12;
+  c.resample_threshold = 1.0;
+  c.match_from_odometry = true;
+  c.threads = 1;
+  const RunResult reference = run(c, 26);
+  ASSERT_GT(reference.resamplings, 0u);
+  // It is a different filter: some particle keeps the odometry's climb.
+  c.match_from_odometry = false;
+  const RunResult single = run(c, 26);
+  ASSERT_EQ(reference.trajectory.size(), single.trajectory.size());
+  EXPECT_NE(reference.trajectory.back().pose.x, single.trajectory.back().pose.x);
+  c.match_from_odometry = true;
+  for (int threads : {2, 3, 8}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads");
+    c.threads = threads;
+    const RunResult r = run(c, 26);
+    expect_same_trajectory(reference.trajectory, r.trajectory);
+    EXPECT_TRUE(reference.map.cells == r.map.cells);
+    EXPECT_EQ(reference.resamplings, r.resamplings);
+  }
+}
+
 TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResultWithManyParticles) {
   // 600 particles: above the sizes where motion sampling, particle copies and
   // map writes also run in parallel (particle_filter.cpp, kParallel*Min).

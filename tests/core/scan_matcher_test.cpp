@@ -310,6 +310,40 @@ TEST(ScanMatcherTest, MatchStaysAtTheTruePose) {
   EXPECT_NEAR(kTruePose.theta, r.pose.theta, 0.5 * kPi / 180);
 }
 
+TEST(ScanMatcherTest, MatchBestOfKeepsTheClimbWithTheHighestScore) {
+  const GridMap map = two_wall_map();
+  const ScanPoints scan = scan_from(kTruePose);
+  const ScanMatcher m(ScanMatcherParams{});
+  // 0.8 rad and 0.6 m off: most beams land metres from their wall, far outside
+  // the 3 x 3 window, and the climber stops at a wrong optimum.
+  const Pose2 far{kTruePose.x - 0.6, kTruePose.y - 0.2, kTruePose.theta + 0.8};
+  const Pose2 near{kTruePose.x + 0.03, kTruePose.y + 0.02, kTruePose.theta - 0.01};
+  const MatchResult from_far = m.match(map, far, scan);
+  const MatchResult from_near = m.match(map, near, scan);
+  ASSERT_GT(std::hypot(from_far.pose.x - kTruePose.x, from_far.pose.y - kTruePose.y) +
+                std::fabs(from_far.pose.theta - kTruePose.theta),
+            0.05);
+  ASSERT_LT(from_far.score, from_near.score);
+  for (const MatchResult& r : {m.match_best_of(map, {far, near}, scan),
+                               m.match_best_of(map, {near, far}, scan)}) {
+    EXPECT_EQ(from_near.pose.x, r.pose.x);
+    EXPECT_EQ(from_near.pose.y, r.pose.y);
+    EXPECT_EQ(from_near.pose.theta, r.pose.theta);
+    EXPECT_EQ(from_near.score, r.score);
+    EXPECT_EQ(from_far.evaluations + from_near.evaluations, r.evaluations);
+  }
+  EXPECT_NEAR(kTruePose.x, from_near.pose.x, 0.01);
+  EXPECT_NEAR(kTruePose.y, from_near.pose.y, 0.01);
+  EXPECT_NEAR(kTruePose.theta, from_near.pose.theta, 0.5 * kPi / 180);
+  // One start is match() itself; equal scores keep the earlier start.
+  const MatchResult one = m.match_best_of(map, {far}, scan);
+  EXPECT_EQ(from_far.pose.x, one.pose.x);
+  EXPECT_EQ(from_far.evaluations, one.evaluations);
+  const MatchResult twice = m.match_best_of(map, {far, far}, scan);
+  EXPECT_EQ(from_far.pose.theta, twice.pose.theta);
+  EXPECT_EQ(2 * from_far.evaluations, twice.evaluations);
+}
+
 TEST(ScanMatcherTest, MatchOnAnEmptyMapKeepsTheStart) {
   // No beam can match: every score is 0, nothing improves, the climber gives
   // up after its refinements and returns the start with score 0.
