@@ -11,6 +11,11 @@ the first loop it spans, else for "rest". The columns are contributions to
 the mean (sum of the group's errors / all relations), so they add up to it.
 Poses are the nearest in time to each relation's times, within 0.5 s, as
 `rbpf-slam eval` takes them; the mean equals eval's.
+
+With --profile BIN_S, each loop's relations are also listed by their later
+time, in bins of BIN_S seconds: the error of the first bins is the offset the
+robot came back with, and a loop that closes shows it falling in later bins
+(an open loop keeps it).
 """
 import argparse
 import bisect
@@ -66,11 +71,16 @@ def main():
     ap.add_argument("relations")
     ap.add_argument("trajectories", nargs="+")
     ap.add_argument("--loop", type=parse_loop, action="append", default=[])
+    ap.add_argument("--profile", type=float, metavar="BIN_S",
+                    help="list each loop's errors by the relations' later time, in bins of BIN_S s")
     a = ap.parse_args()
+    if a.profile is not None and not a.profile > 0:
+        ap.error(f"--profile wants a positive bin width in seconds, got {a.profile}")
     relations = read_relations(a.relations)
     names = [n for n, _, _ in a.loop] + ["rest"]
     print("| trajectory | matched | mean [m] | " + " | ".join(names) + " |")
     print("|---|---|---|" + "---|" * len(names))
+    profiles = []
     for path in a.trajectories:
         rows = read_trajectory(path)
         if not rows:
@@ -80,6 +90,7 @@ def main():
         sums = [0.0] * len(names)
         counts = [0] * len(names)
         matched = 0
+        later = [[] for _ in a.loop]  # per loop: (later time, error)
         for t1, t2, x, y, _yaw in relations:
             p1, p2 = nearest(times, rows, t1), nearest(times, rows, t2)
             if p1 is None or p2 is None:
@@ -91,10 +102,26 @@ def main():
             k = next((i for i, (_, leave, back) in enumerate(a.loop) if lo < leave and hi > back), len(a.loop))
             sums[k] += err
             counts[k] += 1
+            if k < len(a.loop):
+                later[k].append((hi, err))
         if not matched:
             sys.exit(f"{path}: no relation matched a pose")
         cells = [f"{s / matched:.3f} ({c})" for s, c in zip(sums, counts)]
         print(f"| {path} | {matched} | {sum(sums) / matched:.3f} | " + " | ".join(cells) + " |")
+        if a.profile is not None:
+            profiles.append((path, later))
+    for path, later in profiles:
+        for (name, _, _), errors in zip(a.loop, later):
+            print(f"\n{path}, loop {name}: its relations by their later time\n")
+            print("| later time [s] | relations | mean error [m] | max [m] |")
+            print("|---|---|---|---|")
+            bins = {}
+            for hi, err in errors:
+                bins.setdefault(math.floor(hi / a.profile), []).append(err)
+            for b in sorted(bins):
+                e = bins[b]
+                print(f"| {b * a.profile:g}-{(b + 1) * a.profile:g} | {len(e)} | "
+                      f"{sum(e) / len(e):.3f} | {max(e):.3f} |")
 
 
 if __name__ == "__main__":

@@ -3,15 +3,7 @@
 # errors for bad input. Usage: cli_test.sh PATH/TO/rbpf-slam
 set -u
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passes=0
-failures=0
-check() {  # check "description" command...
-  local what=$1; shift
-  if "$@"; then echo "ok: $what"; passes=$((passes + 1));
-  else echo "FAIL: $what"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check.sh"
 contains() { grep -q -- "$2" "$1"; }
 
 # simulate -> map -> eval, as in the README demo (a short run)
@@ -66,5 +58,4 @@ head -c $(( $(stat -c %s "$tmp/full.clf.gz") / 2 )) "$tmp/full.clf.gz" > "$tmp/t
 check "truncated .gz still maps what was read" test -s "$tmp/trunc/map.pgm"
 check "truncated .gz is reported" contains "$tmp/e6" 'truncated'
 
-echo "cli checks: $passes passed, $failures failed"
-exit $((failures > 0))
+finish

@@ -17,16 +17,10 @@ if ! "$python" -c "import lcm, numpy, matplotlib" 2> /dev/null; then
   exit 77
 fi
 command -v lcm-logplayer > /dev/null || { echo "SKIP: no lcm-logplayer (apt-get install liblcm-bin)"; exit 77; }
-tmp=$(mktemp -d)
+. "$(dirname "$0")/check.sh"
 trap 'kill $(jobs -p) 2> /dev/null; rm -rf "$tmp"' EXIT
 port=$((17000 + $$ % 20000))
 url() { echo "udpm://239.255.76.67:$(( port + $1 ))?ttl=0"; }
-passes=0 failures=0
-check() {
-  local what=$1; shift
-  if "$@"; then echo "ok: $what"; passes=$((passes + 1));
-  else echo "FAIL: $what"; failures=$((failures + 1)); fi
-}
 
 "$bin" simulate --out "$tmp/sim.clf" --duration 120 > /dev/null || { echo "FAIL: simulate"; exit 1; }
 
@@ -76,5 +70,4 @@ t1=$(date +%s.%N)
 took=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
 check "--realtime takes the log's time ($took s for a 6 s log)" awk -v t="$took" 'BEGIN { exit !(t >= 5) }'
 
-echo "$passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+finish

@@ -22,6 +22,15 @@ cat "$tmp/out.txt"
 # mean = (0 + 1 + sqrt 5) / 3 = 1.0787; L (starts before 0.5 s, ends after 5 s): 1/3;
 # rest: (0 + sqrt 5) / 3 = 0.7454.
 check "split by hand" grep -q '| 3 | 1.079 | 0.333 (1) | 0.745 (2) |' "$tmp/out.txt"
+# --profile 5: loop L's one relation ends 10 s after the first pose: bin 10-15, error 1.
+python3 "$tool" "$tmp/rel.txt" "$tmp/traj.txt" --loop L:0.5:5 --profile 5 > "$tmp/prof.txt" 2>&1
+check "profile exits 0" test $? -eq 0
+cat "$tmp/prof.txt"
+check "profile by hand" grep -q '| 10-15 | 1 | 1.000 | 1.000 |' "$tmp/prof.txt"
+check "profile keeps the split" grep -q '| 3 | 1.079 | 0.333 (1) | 0.745 (2) |' "$tmp/prof.txt"
+python3 "$tool" "$tmp/rel.txt" "$tmp/traj.txt" --loop L:0.5:5 --profile 0 > /dev/null 2> "$tmp/err0.txt"
+check "a zero bin fails" test $? -ne 0
+check "... saying what it wants" grep -q 'positive bin width' "$tmp/err0.txt"
 python3 "$tool" "$tmp/rel.txt" "$tmp/traj.txt" --loop bad > /dev/null 2> "$tmp/err.txt"
 check "a malformed --loop fails" test $? -ne 0
 check "... saying what it wants" grep -q 'NAME:LEAVE_S:RETURN_S' "$tmp/err.txt"
