@@ -3,9 +3,10 @@
 
 For each dataset: `rbpf-slam map` with the given particles/seed/threads, then
 `rbpf-slam eval --json`; the table is made from summary.json and the eval
-JSON, never typed by hand. Usage:
+JSON, never typed by hand. Then the runs of EXTRA (settings beyond the
+defaults, each with the issue's bound) unless --no-extra. Usage:
     tools/results.py [--datasets DIR] [--particles 30] [--seed 0] [--threads 0]
-                     [--out docs/RESULTS.md] [--work out/results] [NAME ...]
+                     [--out docs/RESULTS.md] [--work out/results] [--no-extra] [NAME ...]
 """
 import argparse
 import datetime
@@ -25,6 +26,13 @@ GMAPPING = {"intel": "0.0397 ± 0.0344 m, 1.90 ± 1.67°", "aces": "0.0506 ± 0.
             "mit-killian": "1.32 ± 3.48 m"}
 
 
+# Runs beyond the defaults: (dataset, what, extra `map` options, bound on the mean error).
+EXTRA = [
+    ("mit-killian", "N = 300 in 1 GiB, match_from_odometry",
+     ["--particles", "300", "--memory-budget", "1GiB", "--set", "match_from_odometry=true"], 0.122),
+]
+
+
 def sh(cmd):
     return subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
 
@@ -40,28 +48,52 @@ def main():
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "RESULTS.md"))
     ap.add_argument("--work", default=os.path.join(ROOT, "out", "results"))
+    ap.add_argument("--no-extra", action="store_true", help="skip the runs beyond the defaults")
     a = ap.parse_args()
 
     commit = sh(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"]).strip()
     dirty = sh(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"]).strip()
-    rows = []
-    for name in a.names:
+
+    def run(name, tag, options):
+        """map + eval of one log; None when the log is not there."""
         log = os.path.join(a.datasets, name + ".clf.gz")
         rel = os.path.join(a.datasets, name + ".relations")
         if not (os.path.exists(log) and os.path.exists(rel)):
             print(f"skipping {name}: not found in {a.datasets}", file=sys.stderr)
-            continue
-        out = os.path.join(a.work, name)
-        print(f"mapping {name} ...", file=sys.stderr)
-        sh([a.bin, "map", log, "--out", out, "--particles", str(a.particles), "--seed", str(a.seed),
-            "--threads", str(a.threads), "--quiet"])
+            return None
+        out = os.path.join(a.work, tag)
+        print(f"mapping {name} {' '.join(options)} ...", file=sys.stderr)
+        sh([a.bin, "map", log, "--out", out, "--seed", str(a.seed), "--threads", str(a.threads),
+            "--quiet"] + options)
         sh([a.bin, "eval", "--relations", rel, os.path.join(out, "trajectory.txt"),
             "--json", os.path.join(out, "eval.json")])
         with open(os.path.join(out, "summary.json")) as f:
             summary = json.load(f)
         with open(os.path.join(out, "eval.json")) as f:
             ev = json.load(f)
-        rows.append((name, summary, ev))
+        return summary, ev
+
+    rows = []
+    for name in a.names:
+        r = run(name, name, ["--particles", str(a.particles)])
+        if r:
+            rows.append((name, *r))
+    extra = []
+    for i, (name, what, options, bound) in enumerate([] if a.no_extra else EXTRA):
+        if name in a.names:
+            r = run(name, f"{name}-extra{i}", options)
+            if r:
+                extra.append((name, what, bound, *r))
+
+    def row(name, s, ev, bound):
+        f = s["filter"]
+        ok = "" if bound is None else (f"≤ {bound:.3f} " + ("✓" if ev["trans_m"]["mean"] <= bound else "✗"))
+        return (f"| {ev['matched']}/{ev['relations']} "
+                f"| {ev['trans_m']['mean']:.4f} ± {ev['trans_m']['std']:.4f} "
+                f"| {ev['rot_deg']['mean']:.3f} ± {ev['rot_deg']['std']:.3f} | {ok} "
+                f"| {f['particles_final']} | {f['seed']} | {f['threads']} | {f['updates']} "
+                f"| {s['time_s']['total']:.1f} | {s['update_ms']['mean']:.2f} "
+                f"| {s['memory']['peak_rss_bytes'] / 1e6:.0f} |")
 
     lines = [
         "# Accuracy and time on the benchmark logs",
@@ -76,16 +108,7 @@ def main():
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, s, ev in rows:
-        f = s["filter"]
-        bound = BOUNDS.get(name)
-        ok = "" if bound is None else (f"≤ {bound:.3f} " + ("✓" if ev["trans_m"]["mean"] <= bound else "✗"))
-        lines.append(
-            f"| {name} | {ev['matched']}/{ev['relations']} "
-            f"| {ev['trans_m']['mean']:.4f} ± {ev['trans_m']['std']:.4f} "
-            f"| {ev['rot_deg']['mean']:.3f} ± {ev['rot_deg']['std']:.3f} | {ok} "
-            f"| {f['particles_final']} | {f['seed']} | {f['threads']} | {f['updates']} "
-            f"| {s['time_s']['total']:.1f} | {s['update_ms']['mean']:.2f} "
-            f"| {s['memory']['peak_rss_bytes'] / 1e6:.0f} | {GMAPPING.get(name, '')} |")
+        lines.append(f"| {name} " + row(name, s, ev, BOUNDS.get(name)) + f" {GMAPPING.get(name, '')} |")
     lines += ["", "Time per phase [s]:", "",
               "| log | motion | matching | weighting | resampling | map update |", "|---|---|---|---|---|---|"]
     for name, s, _ in rows:
@@ -101,6 +124,18 @@ def main():
               "  real check made Intel and MIT Killian worse in our measurements.",
               "- Times are wall-clock on a shared machine: compare ratios from one run only",
               "  (`tools/benchmark.py` for speed-ups)."]
+    if extra:
+        lines += ["", "## Beyond the defaults", "",
+                  "Runs with other settings, each against its issue's bound; N is the final count",
+                  "(a memory budget lowers and raises it: `changes` counts those events, `lowest` is",
+                  "the smallest N it set).", "",
+                  "| log | settings | relations | trans. error [m] | rot. error [deg] | bound | N | seed "
+                  "| threads | updates | time [s] | ms/update | peak RSS [MB] | changes | lowest |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for name, what, bound, s, ev in extra:
+            changes = s.get("memory_budget", {}).get("particle_changes", [])
+            lowest = min([c["to"] for c in changes], default=s["filter"]["particles_final"])
+            lines.append(f"| {name} | {what} " + row(name, s, ev, bound) + f" {len(changes)} | {lowest} |")
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -32,6 +32,9 @@ set_tests_properties(particle_spread_test PROPERTIES LABELS e2e)
 add_test(NAME loop_errors_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loop_errors_test.sh ${PROJECT_SOURCE_DIR}/tools/loop-errors.py)
 set_tests_properties(loop_errors_test PROPERTIES LABELS e2e)
+add_test(NAME results_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results_test.sh ${cli_binary} ${PROJECT_SOURCE_DIR}/tools/results.py)
+set_tests_properties(results_test PROPERTIES LABELS e2e)
 
 # The LCM bridge end to end: publisher -> monitor (tools/rbpf-monitor, on the
 # host's Python even for a cross build), and an LCM log replayed into `live`.
