@@ -14,10 +14,13 @@
 //
 // Copying a GridMap shares every block, and through them every tile
 // (reference counts are atomic). The first write into a shared block clones
-// the block (its tile pointers, 1 KiB), the first write to a shared tile
+// the block (its 256 tile pointers, 4 KiB), the first write to a shared tile
 // clones the tile, so after resampling a child particle owns only the blocks
 // and tiles its own scans changed; the rest stay the parent's. A particle
-// costs one block pointer per 8 x 8 tiles of the bounding box, not one per tile.
+// costs one block pointer per 16 x 16 tiles of the bounding box, not one per tile.
+// Tiles are 16 x 16 cells (1.5 KiB): a far endpoint makes a particle copy
+// that little, which is what lets N = 300 live in 1 GiB on MIT Killian Court
+// (docs/LOOP-CLOSURE.md, section 3).
 // Thread-safety: distinct GridMap objects may be read and written from
 // different threads even when they share blocks and tiles; one GridMap is not
 // safe to write from two threads.
@@ -43,9 +46,9 @@ struct MapCell {
 
 class GridMap {
  public:
-  static constexpr int kTileBits = 5;
+  static constexpr int kTileBits = 4;
   static constexpr int kTileSize = 1 << kTileBits;  // cells per tile side
-  static constexpr int kBlockBits = 3;
+  static constexpr int kBlockBits = 4;
   static constexpr int kBlockSize = 1 << kBlockBits;  // tiles per block side
   struct Tile {
     MapCell cells[kTileSize * kTileSize];

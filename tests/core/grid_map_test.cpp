@@ -125,9 +125,10 @@ TEST(GridMapTest, TileCount) {
   EXPECT_EQ(6u * GridMap::kTileSize * GridMap::kTileSize, GridMap::tile_bytes());
   m.add_endpoint(0.0, 0.0);  // cell (0, 0): tile (0, 0)
   EXPECT_EQ(1u, m.tile_count());
-  m.add_endpoint(1.55, 1.55);  // cell (31, 31): still tile (0, 0)
+  ASSERT_EQ(16, GridMap::kTileSize);
+  m.add_endpoint(0.75, 0.75);  // cell (15, 15): still tile (0, 0)
   EXPECT_EQ(1u, m.tile_count());
-  m.add_endpoint(1.60, 0.0);  // cell (32, 0): tile (1, 0)
+  m.add_endpoint(0.80, 0.0);  // cell (16, 0): tile (1, 0)
   EXPECT_EQ(2u, m.tile_count());
   m.add_endpoint(-0.05, 0.0);  // cell (-1, 0): tile (-1, 0)
   EXPECT_EQ(3u, m.tile_count());
@@ -197,8 +198,9 @@ TEST(GridMapTest, CopyOfACopyChainSharesUntilWritten) {
 }
 
 TEST(GridMapTest, BlocksAreSharedAndClonedOnWriteToo) {
-  // A block is 8 x 8 tiles of 32 x 32 cells: 12.8 m at 5 cm. Cells (0, 0) and
-  // (100, 0) are in block (0, 0); cell (1000, 0) (50 m) is in block (3, 0).
+  // A block is 16 x 16 tiles of 16 x 16 cells: 12.8 m at 5 cm. Cells (0, 0)
+  // and (100, 0) are in block (0, 0), in tiles (0, 0) and (6, 0); cell
+  // (1000, 0) (50 m) is in block (3, 0).
   GridMap original(0.05);
   EXPECT_EQ(256, GridMap::kBlockSize * GridMap::kTileSize);
   original.add_endpoint(0.0, 0.0);
@@ -239,7 +241,7 @@ TEST(GridMapTest, BlocksAreSharedAndClonedOnWriteToo) {
 TEST(GridMapTest, AMapOwnsOneBlockPointerPerBlockOfItsExtent) {
   // 100 m x 100 m explored: (100 m / 12.8 m rounded up, plus the margin)^2 block
   // pointers, however many tiles there are; a dense tile index would hold
-  // one pointer per 1.6 m tile instead (about 64 times as many).
+  // one pointer per 0.8 m tile instead (about 256 times as many).
   GridMap m(0.05);
   for (int i = 0; i <= 100; ++i) {
     m.add_endpoint(i * 1.0, 0.0);
@@ -248,7 +250,9 @@ TEST(GridMapTest, AMapOwnsOneBlockPointerPerBlockOfItsExtent) {
     m.add_endpoint(100.0, i * 1.0);
   }
   const size_t tiles = m.tile_count();
-  EXPECT_GE(tiles, 4u * 62);  // the square's outline, tile by tile
+  // The square's outline: 1 m apart, every endpoint is in its own 0.8 m tile,
+  // 4 x 101 endpoints with the 4 corners counted twice.
+  EXPECT_EQ(400u, tiles);
   const size_t pointers = m.index_bytes() / sizeof(std::shared_ptr<GridMap::Block>);
   EXPECT_LE(pointers, 12u * 12u);  // blocks -1..8 each way, with growth slack
   EXPECT_GE(m.extent_cells(), 2000u * 2000u);
