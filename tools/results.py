@@ -85,7 +85,7 @@ def main():
             if r:
                 extra.append((name, what, bound, *r))
 
-    def row(name, s, ev, bound):
+    def row(s, ev, bound):
         f = s["filter"]
         ok = "" if bound is None else (f"≤ {bound:.3f} " + ("✓" if ev["trans_m"]["mean"] <= bound else "✗"))
         return (f"| {ev['matched']}/{ev['relations']} "
@@ -108,7 +108,7 @@ def main():
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, s, ev in rows:
-        lines.append(f"| {name} " + row(name, s, ev, BOUNDS.get(name)) + f" {GMAPPING.get(name, '')} |")
+        lines.append(f"| {name} " + row(s, ev, BOUNDS.get(name)) + f" {GMAPPING.get(name, '')} |")
     lines += ["", "Time per phase [s]:", "",
               "| log | motion | matching | weighting | resampling | map update |", "|---|---|---|---|---|---|"]
     for name, s, _ in rows:
@@ -135,7 +135,7 @@ def main():
         for name, what, bound, s, ev in extra:
             changes = s.get("memory_budget", {}).get("particle_changes", [])
             lowest = min([c["to"] for c in changes], default=s["filter"]["particles_final"])
-            lines.append(f"| {name} | {what} " + row(name, s, ev, bound) + f" {len(changes)} | {lowest} |")
+            lines.append(f"| {name} | {what} " + row(s, ev, bound) + f" {len(changes)} | {lowest} |")
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         f.write("\n".join(lines) + "\n")

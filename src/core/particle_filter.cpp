@@ -194,7 +194,7 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points) {
   for (int i = 0; i < n; ++i) {
     Particle& p = particles_[static_cast<size_t>(i)];
     const MatchResult m = config_.match_from_odometry
-                              ? matcher_.match_best_of(p.map, {p.pose, motion_prior(p).mean}, points)
+                              ? matcher_.match_best_of(p.map, {p.pose, odometry_prediction(p)}, points)
                               : matcher_.match(p.map, p.pose, points);
     if (m.score > config_.minimum_score)
       p.pose = m.pose;
@@ -217,11 +217,16 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points) {
   stats_.phases.matching_s += seconds_since(t0);
 }
 
+Pose2 ParticleFilter::odometry_prediction(const Particle& p) const {
+  // x_{t-1} ⊕ u_t with x_{t-1} the particle's pose at its last update.
+  return compose(p.node->pose, between(p.node->scan->odometry, last_odometry_));
+}
+
 MotionPrior ParticleFilter::motion_prior(const Particle& p) const {
-  // p(x_t | x_{t-1}, u_t) with x_{t-1} the particle's pose at its last update.
+  // p(x_t | x_{t-1}, u_t), centred on odometry_prediction(p).
   const Pose2 u = between(p.node->scan->odometry, last_odometry_);
   MotionPrior prior;
-  prior.mean = compose(p.node->pose, u);
+  prior.mean = odometry_prediction(p);
   const double ax = std::fabs(u.x), ay = std::fabs(u.y), at = std::fabs(u.theta);
   const double sxy = 0.3 * config_.srr;
   prior.sigma = {std::max(config_.srr * ax + config_.str * at + sxy * ay, config_.llsamplestep),

@@ -151,6 +151,8 @@ class ParticleFilter {
   void initialise(const std::shared_ptr<const LaserScan>& scan, const ScanPoints& points);
   void sample_motion(const Pose2& odom_from, const Pose2& odom_to);
   void match_and_weigh(const ScanPoints& points);
+  // The particle's pose at its last update moved by the odometry since, without noise.
+  Pose2 odometry_prediction(const Particle& p) const;
   MotionPrior motion_prior(const Particle& p) const;
   void resample_if_needed(const std::shared_ptr<const LaserScan>& scan);
   void integrate(const ScanPoints& points);

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <set>
 #include <vector>
@@ -248,19 +249,18 @@ void expect_same_trajectory(const std::vector<TimedPose>& a, const std::vector<T
   }
 }
 
-TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResult) {
-  // Default noise, and resampling whenever Neff < N, so motion sampling,
-  // matching, resampling and copy-on-write all run in parallel.
-  SlamConfig c = small_config();
-  c.particles = 12;
-  c.resample_threshold = 1.0;
+// Runs `c` on `scans` scans at 1 thread and at each of `threads`: the same
+// trajectory (bit for bit), map and resamplings every time. Returns the
+// 1-thread run.
+RunResult expect_same_at_any_thread_count(SlamConfig c, int scans,
+                                          std::initializer_list<int> threads) {
   c.threads = 1;
-  const RunResult reference = run(c, 26);
-  ASSERT_GT(reference.resamplings, 0u);
-  for (int threads : {2, 3, 4, 8}) {
-    SCOPED_TRACE(::testing::Message() << threads << " threads");
-    c.threads = threads;
-    const RunResult r = run(c, 26);
+  const RunResult reference = run(c, scans);
+  EXPECT_GT(reference.resamplings, 0u);
+  for (int t : threads) {
+    SCOPED_TRACE(::testing::Message() << t << " threads");
+    c.threads = t;
+    const RunResult r = run(c, scans);
     expect_same_trajectory(reference.trajectory, r.trajectory);
     EXPECT_EQ(reference.map.width, r.map.width);
     EXPECT_EQ(reference.map.height, r.map.height);
@@ -269,6 +269,16 @@ TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResult) {
     EXPECT_TRUE(reference.map.cells == r.map.cells);
     EXPECT_EQ(reference.resamplings, r.resamplings);
   }
+  return reference;
+}
+
+TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResult) {
+  // Default noise, and resampling whenever Neff < N, so motion sampling,
+  // matching, resampling and copy-on-write all run in parallel.
+  SlamConfig c = small_config();
+  c.particles = 12;
+  c.resample_threshold = 1.0;
+  expect_same_at_any_thread_count(c, 26, {2, 3, 4, 8});
 }
 
 TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResultWhenMatchingFromOdometryToo) {
@@ -276,23 +286,13 @@ TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResultWhenMatchingFromOdomet
   c.particles = 12;
   c.resample_threshold = 1.0;
   c.match_from_odometry = true;
-  c.threads = 1;
-  const RunResult reference = run(c, 26);
-  ASSERT_GT(reference.resamplings, 0u);
+  const RunResult reference = expect_same_at_any_thread_count(c, 26, {2, 3, 8});
   // It is a different filter: some particle keeps the odometry's climb.
   c.match_from_odometry = false;
+  c.threads = 1;
   const RunResult single = run(c, 26);
   ASSERT_EQ(reference.trajectory.size(), single.trajectory.size());
   EXPECT_NE(reference.trajectory.back().pose.x, single.trajectory.back().pose.x);
-  c.match_from_odometry = true;
-  for (int threads : {2, 3, 8}) {
-    SCOPED_TRACE(::testing::Message() << threads << " threads");
-    c.threads = threads;
-    const RunResult r = run(c, 26);
-    expect_same_trajectory(reference.trajectory, r.trajectory);
-    EXPECT_TRUE(reference.map.cells == r.map.cells);
-    EXPECT_EQ(reference.resamplings, r.resamplings);
-  }
 }
 
 TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResultWithManyParticles) {
@@ -301,16 +301,7 @@ TEST(ParticleFilterTest, ThreadCountDoesNotChangeTheResultWithManyParticles) {
   SlamConfig c = small_config();
   c.particles = 600;
   c.resample_threshold = 1.0;
-  c.threads = 1;
-  const RunResult reference = run(c, 11);
-  ASSERT_GT(reference.resamplings, 0u);
-  for (int threads : {2, 3, 8}) {
-    SCOPED_TRACE(::testing::Message() << threads << " threads");
-    c.threads = threads;
-    const RunResult r = run(c, 11);
-    expect_same_trajectory(reference.trajectory, r.trajectory);
-    EXPECT_TRUE(reference.map.cells == r.map.cells);
-  }
+  expect_same_at_any_thread_count(c, 11, {2, 3, 8});
 }
 
 TEST(ParticleFilterTest, SameSeedSameRunOtherSeedOtherRun) {
