@@ -42,6 +42,71 @@ inline bool window_in_tile(int lx, int ly, int k) {
   return lx >= k && ly >= k && lx <= kMask - k && ly <= kMask - k;
 }
 
+// The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy),
+// one GridMap::cell() per cell: the plainest form of the rule, which every
+// other path must equal bit for bit.
+double search_cells(const Search& q, const BeamPoint& b, double ex, double ey, int ix, int iy) {
+  const GridMap& map = q.map;
+  const int k = q.w.kernel_size;
+  int fdx = 0, fdy = 0;
+  if (q.w.free_cell_check) {
+    const double c = q.f.c, s = q.f.s;
+    fdx = map.world_to_cell(q.f.x + c * b.fx - s * b.fy) - ix;
+    fdy = map.world_to_cell(q.f.y + s * b.fx + c * b.fy) - iy;
+  }
+  double best = kNone;
+  for (int dy = -k; dy <= k; ++dy) {
+    for (int dx = -k; dx <= k; ++dx) {
+      const MapCell& cell = map.cell(ix + dx, iy + dy);
+      if (cell.hits == 0) continue;
+      if (q.w.free_cell_check && map.cell(ix + dx + fdx, iy + dy + fdy).hits != 0) continue;
+      const double mx = (ix + dx) * q.delta + cell.mean_x * q.unit - ex;
+      const double my = (iy + dy) * q.delta + cell.mean_y * q.unit - ey;
+      best = std::min(best, mx * mx + my * my);
+    }
+  }
+  return best;
+}
+
+const GridMap::Tile kNoTile{};  // all empty: stands in for a tile never written
+
+// A 3x3 window as the search reads it: the centre cell and the distance
+// between its rows (kTileSize in a tile, 3 in a gathered copy).
+struct Window3 {
+  const MapCell* centre;
+  int stride;
+};
+
+// The 3x3 window around cell (ix, iy). Inside one tile it is read in place;
+// across a tile border (about 1 beam in 4 with 16-cell tiles) its nine cells
+// are copied into `g` from at most four tiles, one lookup each, instead of
+// nine lookups. A tile never written reads as empty cells.
+inline Window3 window3(const GridMap& map, int ix, int iy, MapCell* g) {
+  const int lx = ix & kMask, ly = iy & kMask;
+  if (window_in_tile(lx, ly, 1)) {
+    const GridMap::Tile* t = map.tile_of(ix, iy);
+    return {(t ? t : &kNoTile)->cells + (ly << GridMap::kTileBits) + lx, GridMap::kTileSize};
+  }
+  const bool split_x = lx == 0 || lx == kMask, split_y = ly == 0 || ly == kMask;
+  const GridMap::Tile* t00 = map.tile_of(ix - 1, iy - 1);
+  const GridMap::Tile* t01 = split_x ? map.tile_of(ix + 1, iy - 1) : t00;
+  const GridMap::Tile* t10 = split_y ? map.tile_of(ix - 1, iy + 1) : t00;
+  const GridMap::Tile* t11 = split_y ? (split_x ? map.tile_of(ix + 1, iy + 1) : t10) : t01;
+  const int tx0 = (ix - 1) >> GridMap::kTileBits, ty0 = (iy - 1) >> GridMap::kTileBits;
+  for (int dy = -1; dy <= 1; ++dy) {
+    const int cy = iy + dy;
+    const bool lower = (cy >> GridMap::kTileBits) == ty0;
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int cx = ix + dx;
+      const bool left = (cx >> GridMap::kTileBits) == tx0;
+      const GridMap::Tile* t = lower ? (left ? t00 : t01) : (left ? t10 : t11);
+      g[(dy + 1) * 3 + dx + 1] =
+          t ? t->cells[((cy & kMask) << GridMap::kTileBits) | (cx & kMask)] : MapCell{};
+    }
+  }
+  return {g + 4, 3};
+}
+
 // The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy).
 inline double search(const Search& q, const BeamPoint& b, double ex, double ey, int ix, int iy) {
   const GridMap& map = q.map;
@@ -52,9 +117,22 @@ inline double search(const Search& q, const BeamPoint& b, double ex, double ey, 
     return mx * mx + my * my;
   };
   double best = kNone;
+  if (!q.w.free_cell_check && k == 1) {
+    // The default window, read through window3.
+    MapCell g[9];
+    const Window3 w = window3(map, ix, iy, g);
+    for (int dy = -1; dy <= 1; ++dy) {
+      const MapCell* row = w.centre + dy * w.stride;
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (row[dx].hits == 0) continue;
+        best = std::min(best, cell_d2(row[dx], ix + dx, iy + dy));
+      }
+    }
+    return best;
+  }
   const int lx = ix & kMask, ly = iy & kMask;
   if (!q.w.free_cell_check && window_in_tile(lx, ly, k)) {
-    // Fast path: the whole window lies in one tile (about 9 beams in 10).
+    // The whole window lies in one tile.
     if (const GridMap::Tile* t = map.tile_of(ix, iy)) {
       for (int dy = -k; dy <= k; ++dy) {
         const MapCell* row = t->cells + ((ly + dy) << GridMap::kTileBits) + lx;
@@ -66,21 +144,7 @@ inline double search(const Search& q, const BeamPoint& b, double ex, double ey, 
     }
     return best;
   }
-  int fdx = 0, fdy = 0;
-  if (q.w.free_cell_check) {
-    const double c = q.f.c, s = q.f.s;
-    fdx = map.world_to_cell(q.f.x + c * b.fx - s * b.fy) - ix;
-    fdy = map.world_to_cell(q.f.y + s * b.fx + c * b.fy) - iy;
-  }
-  for (int dy = -k; dy <= k; ++dy) {
-    for (int dx = -k; dx <= k; ++dx) {
-      const MapCell& cell = map.cell(ix + dx, iy + dy);
-      if (cell.hits == 0) continue;
-      if (q.w.free_cell_check && map.cell(ix + dx + fdx, iy + dy + fdy).hits != 0) continue;
-      best = std::min(best, cell_d2(cell, ix + dx, iy + dy));
-    }
-  }
-  return best;
+  return search_cells(q, b, ex, ey, ix, iy);
 }
 
 // Endpoints and their cells for beams [0, m), scalar.
@@ -98,6 +162,17 @@ void endpoints_scalar(const Search& q, const BeamPoint* b, size_t m, double* ex,
 }
 
 constexpr size_t kBlock = 64;  // beams per block: the endpoints of a block stay in L1
+
+void reference_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
+  double ex[kBlock], ey[kBlock];
+  int ix[kBlock], iy[kBlock];
+  for (size_t i0 = 0; i0 < n; i0 += kBlock) {
+    const BeamPoint* b = beams + i0;
+    const size_t m = std::min(kBlock, n - i0);
+    endpoints_scalar(q, b, m, ex, ey, ix, iy);
+    for (size_t i = 0; i < m; ++i) out[i0 + i] = search_cells(q, b[i], ex[i], ey[i], ix[i], iy[i]);
+  }
+}
 
 void scalar_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
   double ex[kBlock], ey[kBlock];
@@ -193,18 +268,11 @@ void endpoints_lanes(const Search& q, const BeamPoint* b, size_t m, double* ex, 
   if (i < m) endpoints_scalar(q, b + i, m - i, ex + i, ey + i, ix + i, iy + i);
 }
 
-const GridMap::Tile kNoTile{};  // all empty: stands in for a tile never written
-
-// search()'s fast path for beams i (lane 0) and j (lane 1) of a block, 3x3
-// window: every cell's d² is computed and the empty ones masked, no branches.
+// search() for kernel_size 1 for beams i (lane 0) and j (lane 1) of a block,
+// their windows read through window3 (wi, wj): every cell's d² is computed
+// and the empty ones masked, no branches.
 void window_pair(const Search& q, const double* ex, const double* ey, const int* ix,
-                 const int* iy, size_t i, size_t j, double* out) {
-  auto centre = [&](size_t b) {  // the window's centre cell in its tile
-    const GridMap::Tile* t = q.map.tile_of(ix[b], iy[b]);
-    return (t ? t : &kNoTile)->cells + ((iy[b] & kMask) << GridMap::kTileBits) + (ix[b] & kMask);
-  };
-  const MapCell* ci = centre(i);
-  const MapCell* cj = centre(j);
+                 const int* iy, size_t i, size_t j, Window3 wi, Window3 wj, double* out) {
   const V e_x = lanes(ex[i], ex[j]), e_y = lanes(ey[i], ey[j]);
   const V delta = splat(q.delta), unit = splat(q.unit);
   V cx[3], cy[3];  // the cell centres (ix + d) δ and (iy + d) δ
@@ -214,10 +282,11 @@ void window_pair(const Search& q, const double* ex, const double* ey, const int*
   }
   V best = splat(kNone);
   for (int dy = -1; dy <= 1; ++dy) {
+    const MapCell* ri = wi.centre + dy * wi.stride;
+    const MapCell* rj = wj.centre + dy * wj.stride;
     for (int dx = -1; dx <= 1; ++dx) {
-      const int at = dy * GridMap::kTileSize + dx;
       V mean_x, mean_y, empty;
-      cell_lanes(ci[at], cj[at], mean_x, mean_y, empty);
+      cell_lanes(ri[dx], rj[dx], mean_x, mean_y, empty);
       const V mx = sub(add(cx[dx + 1], mul(mean_x, unit)), e_x);
       const V my = sub(add(cy[dy + 1], mul(mean_y, unit)), e_y);
       best = min_occupied(best, add(mul(mx, mx), mul(my, my)), empty);
@@ -229,31 +298,28 @@ void window_pair(const Search& q, const double* ex, const double* ey, const int*
   out[j] = d2[1];
 }
 
-// Endpoints two at a time; then the beams whose 3x3 window lies in one tile
-// in pairs (window_pair), the others with search().
+// Endpoints two at a time; then, for kernel_size 1 without the free-cell
+// check, every beam's window through window3 and the beams in pairs
+// (window_pair); other windows with search().
 void lanes_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
   const bool pairs = q.w.kernel_size == 1 && !q.w.free_cell_check;
   double ex[kBlock], ey[kBlock];
   int ix[kBlock], iy[kBlock];
-  size_t fast[kBlock];
+  Window3 win[kBlock];
+  MapCell gathered[kBlock][9];  // the copies of windows across tile borders
   for (size_t i0 = 0; i0 < n; i0 += kBlock) {
     const BeamPoint* b = beams + i0;
     double* o = out + i0;
     const size_t m = std::min(kBlock, n - i0);
     endpoints_lanes(q, b, m, ex, ey, ix, iy);
-    size_t nf = 0;
-    for (size_t i = 0; i < m; ++i) {
-      if (pairs && window_in_tile(ix[i] & kMask, iy[i] & kMask, 1))
-        fast[nf++] = i;
-      else
-        o[i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
+    if (!pairs) {
+      for (size_t i = 0; i < m; ++i) o[i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
+      continue;
     }
-    size_t f = 0;
-    for (; f + 2 <= nf; f += 2) window_pair(q, ex, ey, ix, iy, fast[f], fast[f + 1], o);
-    if (f < nf) {
-      const size_t i = fast[f];
-      o[i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
-    }
+    for (size_t i = 0; i < m; ++i) win[i] = window3(q.map, ix[i], iy[i], gathered[i]);
+    size_t i = 0;
+    for (; i + 2 <= m; i += 2) window_pair(q, ex, ey, ix, iy, i, i + 1, win[i], win[i + 1], o);
+    if (i < m) window_pair(q, ex, ey, ix, iy, i, i, win[i], win[i], o);
   }
 }
 #endif
@@ -280,6 +346,11 @@ void beam_best_d2(const GridMap& map, const BeamFrame& frame, const BeamWindow& 
 void beam_best_d2_scalar(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                          const BeamPoint* beams, size_t n, double* out) {
   scalar_all(search_of(map, frame, window), beams, n, out);
+}
+
+void beam_best_d2_reference(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
+                            const BeamPoint* beams, size_t n, double* out) {
+  reference_all(search_of(map, frame, window), beams, n, out);
 }
 
 }  // namespace rbpf

@@ -12,11 +12,13 @@
 //
 // Each call works in blocks of 64 beams: first every endpoint and its cell
 // floor(e / δ + 1/2) (GridMap::world_to_cell), then each beam's window search.
-// The SIMD versions put one beam in each of two vector lanes: the endpoints
-// two at a time, then, for kernel_size 1 without the free-cell check, the
-// beams whose window lies in one tile (about 9 in 10) in pairs, computing
+// For kernel_size 1 without the free-cell check (the defaults) a window lies
+// in one tile for about 3 beams in 4 (16-cell tiles) and is read in place;
+// one across a tile border is first copied out of its (at most four) tiles,
+// one lookup each. The SIMD versions put one beam in each of two vector
+// lanes: the endpoints two at a time, then the windows in pairs, computing
 // every cell of the window and masking the empty ones instead of branching;
-// the other beams take the scalar search. Each lane does the same IEEE double
+// other windows take the scalar search. Each lane does the same IEEE double
 // operations in the same order as the scalar code, and the nearest cell is a
 // min of numbers >= +0 (any order gives the same bits), so every path gives
 // the same results. That needs the compiler not to fuse a*b+c into an FMA in
@@ -57,8 +59,13 @@ extern const char* const kBeamScoreIsa;
 void beam_best_d2(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                   const BeamPoint* beams, size_t n, double* out);
 
-// The scalar path, in every build: the reference for the SIMD versions.
+// The scalar path, in every build (the build's path where there is no SIMD).
 void beam_best_d2_scalar(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                          const BeamPoint* beams, size_t n, double* out);
+
+// The reference: one GridMap::cell() lookup per window cell, no fast path.
+// Both paths above must give its results bit for bit (beam_score_test).
+void beam_best_d2_reference(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
+                            const BeamPoint* beams, size_t n, double* out);
 
 }  // namespace rbpf

@@ -1,5 +1,5 @@
-// Beam score search: the build's path (SSE2, aarch64 NEON or scalar) gives
-// bit for bit the d² of the scalar reference, on hand-built cases at cell and
+// Beam score search: the build's path (SSE2, aarch64 NEON or scalar) and the
+// scalar path give bit for bit the d² of the reference, on hand-built cases at cell and
 // tile borders, on missing tiles and beams off the map, with odd beam counts,
 // and on random maps and scans.
 #include "core/beam_score.h"
@@ -37,15 +37,18 @@ BeamFrame frame_of(const Pose2& laser) {
   return {laser.x, laser.y, std::cos(laser.theta), std::sin(laser.theta)};
 }
 
-// Both paths on the same input: the same bits for every beam.
+// Every path on the same input: the reference's bits for every beam.
 void expect_same(const GridMap& map, const BeamFrame& f, const BeamWindow& w,
                  const std::vector<BeamPoint>& beams, const std::string& what) {
-  std::vector<double> simd(beams.size(), -1.0), scalar(beams.size(), -2.0);
+  std::vector<double> simd(beams.size(), -1.0), scalar(beams.size(), -2.0),
+      reference(beams.size(), -3.0);
   beam_best_d2(map, f, w, beams.data(), beams.size(), simd.data());
   beam_best_d2_scalar(map, f, w, beams.data(), beams.size(), scalar.data());
+  beam_best_d2_reference(map, f, w, beams.data(), beams.size(), reference.data());
   for (size_t i = 0; i < beams.size(); ++i) {
-    EXPECT_EQ(scalar[i], simd[i]) << what << ", beam " << i << " of " << beams.size();
-    EXPECT_EQ(bits(scalar[i]), bits(simd[i])) << what << ", beam " << i;
+    EXPECT_EQ(reference[i], simd[i]) << what << ", beam " << i << " of " << beams.size();
+    EXPECT_EQ(bits(reference[i]), bits(simd[i])) << what << ", beam " << i;
+    EXPECT_EQ(bits(reference[i]), bits(scalar[i])) << what << ", scalar, beam " << i;
   }
 }
 
@@ -80,7 +83,7 @@ TEST(BeamScoreTest, ScalarReferenceOnAHandBuiltCase) {
   map.add_endpoint(1.02, 0.0);
   const std::vector<BeamPoint> beams = {{1.0, 0.0, 0, 0}, {3.0, 3.0, 0, 0}, {1.01, 0.0, 0, 0}};
   double d2[3];
-  beam_best_d2_scalar(map, {}, {}, beams.data(), beams.size(), d2);
+  beam_best_d2_reference(map, {}, {}, beams.data(), beams.size(), d2);
   EXPECT_NEAR(1e-4, d2[0], 1e-7);
   EXPECT_EQ(kInf, d2[1]);  // nothing within the 3x3 window
   EXPECT_NEAR(0.0, d2[2], 1e-10);
@@ -125,6 +128,36 @@ TEST(BeamScoreTest, CellAndTileBorders) {
     const BeamFrame turned = frame_of({0.31, -0.17, 0.7});
     expect_same(map, turned, w, beams_to(turned, points), what + ", turned");
   }
+}
+
+TEST(BeamScoreTest, WindowsAcrossTileCornersNextToMissingTiles) {
+  // One written tile (cells 0-15 on both axes) and its diagonal neighbour
+  // (16-31): every window that straddles their borders reads some cells from
+  // tiles never written. A beam ending exactly on a cell's mean has d² = 0
+  // (up to the fixed-point mean), one ending a cell beyond the written tiles
+  // still finds the border cell, 5 cm away.
+  constexpr int kT = GridMap::kTileSize;
+  GridMap map(kDelta);
+  for (int ix = 0; ix < kT; ++ix)
+    for (int iy = 0; iy < kT; ++iy) {
+      map.add_endpoint(ix * kDelta, iy * kDelta);
+      map.add_endpoint((ix + kT) * kDelta + 0.01, (iy + kT) * kDelta - 0.01);
+    }
+  std::vector<std::pair<double, double>> points;
+  for (int ix = -2; ix <= 2 * kT + 1; ++ix)
+    for (int iy = -2; iy <= 2 * kT + 1; ++iy) points.push_back({ix * kDelta, iy * kDelta});
+  const BeamFrame f{};
+  const std::vector<BeamPoint> beams = beams_to(f, points);
+  expect_same(map, f, {}, beams, "tile corners");
+  std::vector<double> d2(beams.size());
+  beam_best_d2(map, f, {}, beams.data(), beams.size(), d2.data());
+  auto at = [&](int ix, int iy) { return d2[static_cast<size_t>((ix + 2) * (2 * kT + 4) + iy + 2)]; };
+  EXPECT_NEAR(0.0, at(kT - 1, kT - 1), 1e-10);             // a tile's corner cell
+  EXPECT_NEAR(0.0, at(0, kT - 1), 1e-10);
+  EXPECT_NEAR(kDelta * kDelta, at(-1, 5), 1e-9);           // outside, next to the tile
+  EXPECT_NEAR(kDelta * kDelta, at(kT, 3), 1e-9);           // in a tile never written
+  EXPECT_EQ(kInf, at(-2, 5));                              // nothing within the window
+  EXPECT_NEAR(2 * 0.01 * 0.01, at(kT, kT), 1e-7);  // the diagonal tile's corner (fixed-point mean)
 }
 
 TEST(BeamScoreTest, MissingTilesAndBeamsOffTheMap) {
