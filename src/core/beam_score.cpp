@@ -163,25 +163,24 @@ void endpoints_scalar(const Search& q, const BeamPoint* b, size_t m, double* ex,
 
 constexpr size_t kBlock = 64;  // beams per block: the endpoints of a block stay in L1
 
-void reference_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
-  double ex[kBlock], ey[kBlock];
-  int ix[kBlock], iy[kBlock];
-  for (size_t i0 = 0; i0 < n; i0 += kBlock) {
-    const BeamPoint* b = beams + i0;
-    const size_t m = std::min(kBlock, n - i0);
-    endpoints_scalar(q, b, m, ex, ey, ix, iy);
-    for (size_t i = 0; i < m; ++i) out[i0 + i] = search_cells(q, b[i], ex[i], ey[i], ix[i], iy[i]);
-  }
-}
+// The two window searches as objects, so that scalar_all inlines them.
+constexpr auto kSearch = [](const Search& q, const BeamPoint& b, double ex, double ey, int ix,
+                            int iy) { return search(q, b, ex, ey, ix, iy); };
+constexpr auto kSearchCells = [](const Search& q, const BeamPoint& b, double ex, double ey,
+                                 int ix, int iy) { return search_cells(q, b, ex, ey, ix, iy); };
 
-void scalar_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
+// Every beam's endpoint, then its window with `window_search` (kSearch or
+// kSearchCells), one beam at a time.
+template <typename WindowSearch>
+void scalar_all(const Search& q, const BeamPoint* beams, size_t n, double* out,
+                WindowSearch window_search) {
   double ex[kBlock], ey[kBlock];
   int ix[kBlock], iy[kBlock];
   for (size_t i0 = 0; i0 < n; i0 += kBlock) {
     const BeamPoint* b = beams + i0;
     const size_t m = std::min(kBlock, n - i0);
     endpoints_scalar(q, b, m, ex, ey, ix, iy);
-    for (size_t i = 0; i < m; ++i) out[i0 + i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
+    for (size_t i = 0; i < m; ++i) out[i0 + i] = window_search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
   }
 }
 
@@ -339,18 +338,18 @@ void beam_best_d2(const GridMap& map, const BeamFrame& frame, const BeamWindow& 
 #if RBPF_BEAM_SSE2 || RBPF_BEAM_NEON
   lanes_all(search_of(map, frame, window), beams, n, out);
 #else
-  scalar_all(search_of(map, frame, window), beams, n, out);
+  scalar_all(search_of(map, frame, window), beams, n, out, kSearch);
 #endif
 }
 
 void beam_best_d2_scalar(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                          const BeamPoint* beams, size_t n, double* out) {
-  scalar_all(search_of(map, frame, window), beams, n, out);
+  scalar_all(search_of(map, frame, window), beams, n, out, kSearch);
 }
 
 void beam_best_d2_reference(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                             const BeamPoint* beams, size_t n, double* out) {
-  reference_all(search_of(map, frame, window), beams, n, out);
+  scalar_all(search_of(map, frame, window), beams, n, out, kSearchCells);
 }
 
 }  // namespace rbpf
