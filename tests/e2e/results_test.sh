@@ -25,7 +25,8 @@ check "the row carries eval's mean and 8 particles" grep -q "^| office | [0-9]*/
 check "the main table has no bound for an unknown log" grep -q "^| office | [0-9]*/[0-9]* | $mean | [0-9.]* ± [0-9.]* |  | 8 |" "$tmp/R.md"
 check "no run beyond the defaults for this log" bash -c "! grep -q 'Beyond the defaults' '$tmp/R.md'"
 # Under MIT Killian's name the log gets its bound and the runs beyond the
-# defaults (N = 300 in 1 GiB: never near the budget on a 20 s log).
+# defaults (N = 300 in 1 GiB: never near the budget on a 20 s log; the 0.5 m
+# update interval).
 mkdir -p "$tmp/mit"
 "$bin" simulate --out "$tmp/short/office.clf" --duration 20 > /dev/null 2>&1
 gzip -c "$tmp/short/office.clf" > "$tmp/mit/mit-killian.clf.gz"
@@ -40,6 +41,9 @@ check "the bound of issue #2" grep -q "^| mit-killian | [0-9]*/[0-9]* | $mmean |
 check "the run beyond the defaults, its bound, 300 particles, no budget change" \
   grep -q "^| mit-killian | N = 300 in 1 GiB, match_from_odometry | .* | ≤ 0.122 [✓✗] | 300 | 0 | 1 | .* | 0 | 300 |$" "$tmp/M.md"
 check "its options reached the run" grep -q '"match_from_odometry": true' "$tmp/mwork/mit-killian-extra0/summary.json"
+check "the 0.5 m interval run, its bound, 30 particles" \
+  grep -q "^| mit-killian | N = 30, linear_update_m = 0.5, lskip = 1 | .* | ≤ 0.500 [✓✗] | 30 | 0 | 1 |" "$tmp/M.md"
+check "its options reached it" grep -q '"linear_update_m": 0.5' "$tmp/mwork/mit-killian-extra1/summary.json"
 python3 "$tool" --datasets "$tmp/data" --bin "$tmp/no-such-binary" --out "$tmp/R2.md" --work "$tmp/w2" office > /dev/null 2>&1
 check "a missing binary fails" test $? -ne 0
 finish
