@@ -107,42 +107,37 @@ inline Window3 window3(const GridMap& map, int ix, int iy, MapCell* g) {
   return {g + 4, 3};
 }
 
+// The nearest occupied cell's d² in the (2k+1)² window of cell (ix, iy),
+// whose centre cell is `centre` and whose rows are `stride` cells apart.
+inline double window_min(const Search& q, const MapCell* centre, int stride, int k, double ex,
+                         double ey, int ix, int iy) {
+  double best = kNone;
+  for (int dy = -k; dy <= k; ++dy) {
+    const MapCell* row = centre + dy * stride;
+    for (int dx = -k; dx <= k; ++dx) {
+      if (row[dx].hits == 0) continue;
+      const double mx = (ix + dx) * q.delta + row[dx].mean_x * q.unit - ex;
+      const double my = (iy + dy) * q.delta + row[dx].mean_y * q.unit - ey;
+      best = std::min(best, mx * mx + my * my);
+    }
+  }
+  return best;
+}
+
 // The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy).
 inline double search(const Search& q, const BeamPoint& b, double ex, double ey, int ix, int iy) {
-  const GridMap& map = q.map;
   const int k = q.w.kernel_size;
-  auto cell_d2 = [&](const MapCell& cell, int cx, int cy) {
-    const double mx = cx * q.delta + cell.mean_x * q.unit - ex;
-    const double my = cy * q.delta + cell.mean_y * q.unit - ey;
-    return mx * mx + my * my;
-  };
-  double best = kNone;
-  if (!q.w.free_cell_check && k == 1) {
-    // The default window, read through window3.
+  if (!q.w.free_cell_check && k == 1) {  // the default window, read through window3
     MapCell g[9];
-    const Window3 w = window3(map, ix, iy, g);
-    for (int dy = -1; dy <= 1; ++dy) {
-      const MapCell* row = w.centre + dy * w.stride;
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (row[dx].hits == 0) continue;
-        best = std::min(best, cell_d2(row[dx], ix + dx, iy + dy));
-      }
-    }
-    return best;
+    const Window3 w = window3(q.map, ix, iy, g);
+    return window_min(q, w.centre, w.stride, 1, ex, ey, ix, iy);
   }
   const int lx = ix & kMask, ly = iy & kMask;
-  if (!q.w.free_cell_check && window_in_tile(lx, ly, k)) {
-    // The whole window lies in one tile.
-    if (const GridMap::Tile* t = map.tile_of(ix, iy)) {
-      for (int dy = -k; dy <= k; ++dy) {
-        const MapCell* row = t->cells + ((ly + dy) << GridMap::kTileBits) + lx;
-        for (int dx = -k; dx <= k; ++dx) {
-          if (row[dx].hits == 0) continue;
-          best = std::min(best, cell_d2(row[dx], ix + dx, iy + dy));
-        }
-      }
-    }
-    return best;
+  if (!q.w.free_cell_check && window_in_tile(lx, ly, k)) {  // a larger window inside one tile
+    const GridMap::Tile* t = q.map.tile_of(ix, iy);
+    if (!t) return kNone;
+    return window_min(q, t->cells + (ly << GridMap::kTileBits) + lx, GridMap::kTileSize, k, ex, ey,
+                      ix, iy);
   }
   return search_cells(q, b, ex, ey, ix, iy);
 }
