@@ -26,17 +26,16 @@ GMAPPING = {"intel": "0.0397 ± 0.0344 m, 1.90 ± 1.67°", "aces": "0.0506 ± 0.
             "mit-killian": "1.32 ± 3.48 m"}
 
 
+# Updates every 0.5 m with every other beam (docs/LOOP-CLOSURE.md, section 5):
+# MIT's loops close on most seeds at N = 30; ACES pays for it.
+HALF_INTERVAL = ("N = 30, linear_update_m = 0.5, lskip = 1",
+                 ["--particles", "30", "--set", "linear_update_m=0.5", "--set", "lskip=1"])
+
 # Runs beyond the defaults: (dataset, what, extra `map` options, bound on the mean error).
 EXTRA = [
     ("mit-killian", "N = 300 in 1 GiB, match_from_odometry",
      ["--particles", "300", "--memory-budget", "1GiB", "--set", "match_from_odometry=true"], 0.122),
-    # Updates every 0.5 m with every other beam (docs/LOOP-CLOSURE.md, section 5):
-    # MIT's loops close at N = 30; ACES pays for it. Each against issue #2's bound.
-    ("mit-killian", "N = 30, linear_update_m = 0.5, lskip = 1",
-     ["--particles", "30", "--set", "linear_update_m=0.5", "--set", "lskip=1"], 0.50),
-    ("aces", "N = 30, linear_update_m = 0.5, lskip = 1",
-     ["--particles", "30", "--set", "linear_update_m=0.5", "--set", "lskip=1"], 0.050),
-]
+] + [(name, *HALF_INTERVAL, BOUNDS[name]) for name in ("mit-killian", "aces")]  # issue #2's bounds
 
 
 def sh(cmd):
