@@ -1,5 +1,6 @@
 #include "app/mapping_session.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <new>
@@ -33,7 +34,7 @@ void prepare_output_dir(const std::string& out_dir) {
 
 MappingSession::MappingSession(const SlamConfig& config, std::unique_ptr<SlamPublisher> publisher,
                                std::string source)
-    : config_(config), filter_(config), publisher_(std::move(publisher)), source_(std::move(source)) {
+    : config_(config), pipeline_(config), publisher_(std::move(publisher)), source_(std::move(source)) {
   out_of_memory_.reserve(kOutOfMemoryTextBytes);  // written where memory ran out: no allocation then
 }
 
@@ -53,10 +54,10 @@ bool MappingSession::process(const LaserScan& scan, NodeCounters counters) {
     // other particles held makes room for rendering the best one's map in
     // finish().
     char what[kOutOfMemoryTextBytes];
-    std::snprintf(what, sizeof what, "scan %zu (%zu particles, RSS %.0f MiB)", filter_.stats().scans,
-                  filter_.particles().size(), static_cast<double>(current_rss_bytes()) / 1048576.0);
+    std::snprintf(what, sizeof what, "scan %zu (%zu particles, RSS %.0f MiB)", pipeline_.filter().stats().scans,
+                  pipeline_.filter().particles().size(), static_cast<double>(current_rss_bytes()) / 1048576.0);
     out_of_memory_.assign(what);
-    filter_.keep_only_best();
+    pipeline_.filter().keep_only_best();
     release_free_memory();
     return false;
   }
@@ -64,8 +65,8 @@ bool MappingSession::process(const LaserScan& scan, NodeCounters counters) {
 }
 
 void MappingSession::process_scan(const LaserScan& scan, const NodeCounters& counters) {
-  filter_.process(scan);
-  const FilterStats& s = filter_.stats();
+  pipeline_.process(scan);
+  const FilterStats& s = pipeline_.filter().stats();
   if (s.memory_trace.size() > rss_trace_.size()) rss_trace_.push_back(current_rss_bytes());
   if (s.particle_changes.size() > changes_seen_) {
     if (changes_seen_ == 0) {
@@ -78,13 +79,13 @@ void MappingSession::process_scan(const LaserScan& scan, const NodeCounters& cou
     changes_seen_ = s.particle_changes.size();
     if (s.particle_changes.back().to < s.particle_changes.back().from) release_free_memory();
   }
-  if (publisher_ && s.updates > updates_seen_) publisher_->on_update(filter_, with_rss(counters));
+  if (publisher_ && s.updates > updates_seen_) publisher_->on_update(pipeline_.filter(), with_rss(counters));
   updates_seen_ = s.updates;
 }
 
 nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary, double wall_s) const {
-  const FilterStats& s = filter_.stats();
-  const FilterMemory m = filter_.memory();
+  const FilterStats& s = pipeline_.filter().stats();
+  const FilterMemory m = pipeline_.filter().memory();
   const double mean_update_s = s.updates ? s.total_update_s / static_cast<double>(s.updates) : 0.0;
   nlohmann::json j;
   j["log"] = source_;
@@ -97,7 +98,7 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
   j["filter"] = {{"updates", s.updates},         {"resamplings", s.resamplings},
                  {"unmatched", s.unmatched},     {"last_neff", s.last_neff},
                  {"particles_requested", config_.particles},
-                 {"particles_final", filter_.particles().size()}, {"threads", filter_.threads()},
+                 {"particles_final", pipeline_.filter().particles().size()}, {"threads", pipeline_.filter().threads()},
                  {"seed", config_.seed}};
   j["time_s"] = {{"total", wall_s},
                  {"updates", s.total_update_s},
@@ -106,6 +107,28 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                  {"weighting", s.phases.weighting_s},
                  {"resampling", s.phases.resampling_s},
                  {"map_update", s.phases.map_update_s}};
+  const LoopStats& ls = pipeline_.loop_closer().stats();
+  j["loop_closure"] = {{"enabled", config_.loop_closure},
+                       {"searches", ls.searches},
+                       {"found", ls.found},
+                       {"accepted", ls.accepted},
+                       {"rejected_ambiguous", ls.rejected_ambiguous},
+                       {"rejected_inconsistent", ls.rejected_inconsistent},
+                       {"capped", ls.capped},
+                       {"optimisations", ls.optimisations},
+                       {"corrections", s.rebases},
+                       {"time_s", {{"search", ls.search_s},
+                                   {"max_search", ls.max_search_s},
+                                   {"optimise", ls.optimise_s},
+                                   {"max_optimise", ls.max_optimise_s},
+                                   {"rebuild", s.phases.rebase_s}}}};
+  nlohmann::json closures = nlohmann::json::array();
+  for (const LoopClosure& c : pipeline_.loop_closer().closures())
+    closures.push_back({{"update", c.update}, {"anchor_update", c.anchor_update}, {"score", c.score},
+                        {"second_score", c.second_score}, {"accepted", c.accepted},
+                        {"correction_m", std::hypot(c.pose_after.x - c.pose_before.x, c.pose_after.y - c.pose_before.y)},
+                        {"correction_rad", normalize_angle(c.pose_after.theta - c.pose_before.theta)}});
+  j["loop_closure"]["closures"] = closures;
   j["update_ms"] = {{"mean", 1e3 * mean_update_s}, {"max", 1e3 * s.max_update_s}};
   j["memory"] = {{"peak_rss_bytes", peak_rss_bytes()},
                  {"filter_bytes", m.total_bytes()},
@@ -151,32 +174,32 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
 
 void MappingSession::finish(const std::string& out_dir, const nlohmann::json& source_summary,
                             NodeCounters counters) {
-  if (filter_.stats().scans == 0) {
+  if (pipeline_.filter().stats().scans == 0) {
     // Say why: lines the reader skipped (warned about above, counted in the
     // source's summary) or scans the filter refused (scan_input_problem).
     std::string why;
     if (source_summary.contains("skipped_lines") && source_summary["skipped_lines"].get<size_t>() > 0)
       why += std::to_string(source_summary["skipped_lines"].get<size_t>()) + " malformed lines skipped";
-    if (filter_.stats().rejected_invalid > 0)
-      why += (why.empty() ? "" : ", ") + std::to_string(filter_.stats().rejected_invalid) +
+    if (pipeline_.filter().stats().rejected_invalid > 0)
+      why += (why.empty() ? "" : ", ") + std::to_string(pipeline_.filter().stats().rejected_invalid) +
              " scans beyond the filter's input limits";
     throw std::runtime_error(source_ + ": no usable laser scans" + (why.empty() ? "" : " (" + why + ")"));
   }
-  if (filter_.stats().over_budget_with_one_particle)
+  if (pipeline_.filter().stats().over_budget_with_one_particle)
     std::fprintf(stderr, "warning: the memory budget is too small even for one particle; "
                          "ran with one particle over budget\n");
   // Not an error (a robot may see nothing for a while), but a whole run without
   // a single hit is almost always a sensor or configuration problem. A warning:
   // printed under --quiet too.
-  if (filter_.stats().beams_hit == 0)
+  if (pipeline_.filter().stats().beams_hit == 0)
     std::fprintf(stderr,
                  "warning: no reading of the %zu scans was a hit (every one invalid, at or beyond "
                  "max_range_m = %g m, or beyond usable_range_m = %g m): the map is empty\n",
-                 filter_.stats().scans, config_.max_range_m, config_.usable_range_m);
+                 pipeline_.filter().stats().scans, config_.max_range_m, config_.usable_range_m);
   // max_odometry_jump_m below the robot's normal step between scans makes
   // every such step "a jump" (taken as no motion): the run goes on with the
   // particles standing still. Many jumps are almost always that mistake.
-  const FilterStats& fs = filter_.stats();
+  const FilterStats& fs = pipeline_.filter().stats();
   if (fs.odometry_jumps > 3 && fs.odometry_jumps * 100 > fs.scans)
     std::fprintf(stderr,
                  "warning: %zu of the %zu scans came after an odometry step longer than "
@@ -185,15 +208,15 @@ void MappingSession::finish(const std::string& out_dir, const nlohmann::json& so
                  fs.odometry_jumps, fs.scans, config_.max_odometry_jump_m);
   std::filesystem::create_directories(out_dir);
   const std::filesystem::path dir(out_dir);
-  write_trajectory((dir / "trajectory.txt").string(), filter_.best_trajectory());
+  write_trajectory((dir / "trajectory.txt").string(), pipeline_.filter().best_trajectory());
   // Rendering makes the run's largest allocations: if it runs out of memory,
   // summary.json is still written, and the error says what was.
   MapImage map;
   map_written_ = true;
   try {
-    map = filter_.best_map();
+    map = pipeline_.filter().best_map();
     write_map(out_dir, "map", map);
-    if (publisher_) publisher_->finish(filter_, map, with_rss(counters));
+    if (publisher_) publisher_->finish(pipeline_.filter(), map, with_rss(counters));
   } catch (const std::bad_alloc&) {
     map_written_ = false;  // map files may be missing or partly written
   }
@@ -207,7 +230,7 @@ void MappingSession::finish(const std::string& out_dir, const nlohmann::json& so
   io_detail::write_whole_file((dir / "summary.json").string(), summary + "\n");
   if (!map_written_) {
     char need[64];
-    std::snprintf(need, sizeof need, "about %.0f MiB", static_cast<double>(filter_.map_reserve_bytes()) / 1048576.0);
+    std::snprintf(need, sizeof need, "about %.0f MiB", static_cast<double>(pipeline_.filter().map_reserve_bytes()) / 1048576.0);
     throw std::runtime_error(std::string("out of memory rendering the map (") + need +
                              "); wrote trajectory.txt and summary.json to " + out_dir +
                              (out_of_memory_.empty() ? "" : "; the run itself stopped at " + out_of_memory_));
@@ -218,11 +241,11 @@ void MappingSession::finish(const std::string& out_dir, const nlohmann::json& so
 }
 
 void MappingSession::print_outcome(const std::string& out_dir) const {
-  const FilterStats& s = filter_.stats();
+  const FilterStats& s = pipeline_.filter().stats();
   std::printf("%zu scans, %zu updates, %zu resamplings (%.2f ms per update), %zu particles at the end\n",
               s.scans, s.updates, s.resamplings,
               s.updates ? 1e3 * s.total_update_s / static_cast<double>(s.updates) : 0.0,
-              filter_.particles().size());
+              pipeline_.filter().particles().size());
   std::printf("wrote %s/{map.pgm,map.yaml,map.png,trajectory.txt,summary.json}\n", out_dir.c_str());
 }
 

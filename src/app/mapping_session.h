@@ -1,4 +1,4 @@
-// MappingSession: the filter with what runs around it in `map` and `live`:
+// MappingSession: the pipeline (filter + loop closure) with what runs around it in `map` and `live`:
 // the memory budget's messages, the RSS trace, the optional LCM publisher,
 // and the output files (map, trajectory.txt, summary.json).
 #pragma once
@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/particle_filter.h"
+#include "core/slam_pipeline.h"
 #include "core/slam_config.h"
 #include "lcm/slam_publisher.h"
 
@@ -36,7 +37,8 @@ class MappingSession {
   // RSS R MiB)"; empty otherwise.
   const std::string& out_of_memory() const { return out_of_memory_; }
 
-  const ParticleFilter& filter() const { return filter_; }
+  const ParticleFilter& filter() const { return pipeline_.filter(); }
+  const SlamPipeline& pipeline() const { return pipeline_; }
 
   // Writes DIR/{map.pgm,map.yaml,map.png,trajectory.txt,summary.json} and
   // publishes the final map and status. `source_summary` goes into
@@ -56,7 +58,7 @@ class MappingSession {
   NodeCounters with_rss(NodeCounters counters) const;
 
   SlamConfig config_;
-  ParticleFilter filter_;
+  SlamPipeline pipeline_;
   std::unique_ptr<SlamPublisher> publisher_;
   std::string source_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

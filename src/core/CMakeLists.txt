@@ -12,6 +12,10 @@ add_library(rbpf_core STATIC
   occupancy_grid.cpp
   particle_budget.cpp
   particle_filter.cpp
+  pose_graph.cpp
+  correlative_matcher.cpp
+  loop_closer.cpp
+  slam_pipeline.cpp
 )
 target_link_libraries(rbpf_core PUBLIC rbpf_types)
 if(RBPF_OPENMP)

@@ -324,6 +324,45 @@ void ParticleFilter::integrate(const ScanPoints& points) {
   stats_.phases.map_update_s += seconds_since(t0);
 }
 
+void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
+  if (failed_) throw std::logic_error("ParticleFilter::rebase: an earlier update threw; the filter is read-only now");
+  if (particles_.empty()) return;
+  const std::vector<const TrajectoryNode*> path = lineage(particles_[best_index()].node.get());
+  if (path_poses.size() != path.size())
+    throw std::invalid_argument("ParticleFilter::rebase: one pose per update of the best path is needed");
+  failed_ = true;  // until the particles are rebuilt
+  const Clock::time_point t0 = Clock::now();
+  // The corrected past, shared by every particle from now on.
+  std::shared_ptr<const TrajectoryNode> past;
+  GridMap map(config_.delta_m, tile_memory_.get(), block_memory_.get());
+  for (size_t u = 0; u + 1 < path.size(); ++u)
+    past = allocate_counted<TrajectoryNode>(node_memory_.get(), path_poses[u], path[u]->update, path[u]->scan,
+                                            past);
+  for (size_t u = 0; u < path.size(); ++u) {
+    const ScanPoints points = make_scan_points(*path[u]->scan, config_);
+    const Pose2 lp = compose(path_poses[u], points.laser_offset);
+    const double c = std::cos(lp.theta), s = std::sin(lp.theta);
+    for (const BeamPoint& b : points.hits) map.add_endpoint(lp.x + c * b.x - s * b.y, lp.y + s * b.x + c * b.y);
+  }
+  const Pose2 correction = compose(path_poses.back(), inverse(path.back()->pose));
+  std::vector<std::shared_ptr<const TrajectoryNode>> nodes(particles_.size());
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    const TrajectoryNode& leaf = *particles_[i].node;
+    nodes[i] = allocate_counted<TrajectoryNode>(node_memory_.get(), compose(correction, leaf.pose), leaf.update,
+                                                leaf.scan, past);
+  }
+  std::vector<GridMap> maps(particles_.size(), map);  // copies share every tile
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    Particle& p = particles_[i];
+    p.pose = compose(correction, p.pose);
+    p.node = std::move(nodes[i]);
+    p.map = std::move(maps[i]);
+  }
+  ++stats_.rebases;
+  stats_.phases.rebase_s += seconds_since(t0);
+  failed_ = false;
+}
+
 double ParticleFilter::weight_gain() const {
   return 1.0 / (config_.ogain * static_cast<double>(std::max<size_t>(1, particles_.size())));
 }

@@ -51,6 +51,7 @@ struct PhaseTimes {
   double weighting_s = 0.0;  // normalisation, Neff, tree nodes
   double resampling_s = 0.0;
   double map_update_s = 0.0;
+  double rebase_s = 0.0;     // rebuilding the map after loop closures (rebase)
 };
 
 // A change of the particle count made by the memory budget.
@@ -79,6 +80,7 @@ struct FilterStats {
   size_t odometry_jumps = 0;           // odometry moved > max_odometry_jump_m between scans
   size_t updates = 0;      // filter updates (the first scan included)
   size_t resamplings = 0;
+  size_t rebases = 0;      // loop-closure corrections applied (rebase)
   size_t unmatched = 0;    // particle updates where the score stayed <= minimum_score
   double last_neff = 0.0;
   double total_update_s = 0.0;  // time in updates (steps 2-5 and the update's step 1)
@@ -131,6 +133,16 @@ class ParticleFilter {
   // others held: what a run that ran out of memory does before it renders the
   // best map. Unless it failed, the filter goes on with one particle.
   void keep_only_best() noexcept;
+
+  // After a loop closure: `path_poses` are the optimised poses of the best
+  // particle's path (one per update, root first, as lineage() orders it).
+  // The best path's nodes take those poses, its map is rebuilt from them, and
+  // every particle goes on from it: each shares the rebuilt map and the
+  // corrected past, and its current pose is moved by the best's correction at
+  // the current update (x' = x_new ⊕ x_old⁻¹ ⊕ x). Weights are kept.
+  // Throws std::invalid_argument when the count does not match the path;
+  // std::bad_alloc leaves the filter failed(), as process() does.
+  void rebase(const std::vector<Pose2>& path_poses);
 
   const std::vector<Particle>& particles() const { return particles_; }
   // The particles' normalised importance weights, as resampling sees them

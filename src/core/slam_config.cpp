@@ -79,6 +79,42 @@ std::vector<std::string> SlamConfig::validate() const {
   require(e, llsamplerange / llsamplestep <= 10 && lasamplerange / lasamplestep <= 10,
           "llsamplerange/llsamplestep and lasamplerange/lasamplestep", "<= 10 (samples per axis)",
           llsamplerange / llsamplestep);
+  require(e, finite_positive(loop_min_travel_m) && loop_min_travel_m <= 1e5, "loop_min_travel_m",
+          "in (0, 1e5] m", loop_min_travel_m);
+  require(e, finite_non_negative(loop_window_base_m), "loop_window_base_m", ">= 0", loop_window_base_m);
+  require(e, finite_non_negative(loop_window_per_m) && loop_window_per_m <= 1.0, "loop_window_per_m",
+          "in [0, 1]", loop_window_per_m);
+  require(e, finite_non_negative(loop_max_window_m) && loop_max_window_m <= 100.0, "loop_max_window_m",
+          "in [0, 100] m", loop_max_window_m);
+  require(e, finite_non_negative(loop_angle_base_rad), "loop_angle_base_rad", ">= 0", loop_angle_base_rad);
+  require(e, finite_non_negative(loop_angle_per_m), "loop_angle_per_m", ">= 0", loop_angle_per_m);
+  require(e, finite_non_negative(loop_max_angle_rad) && loop_max_angle_rad <= kPi, "loop_max_angle_rad",
+          "in [0, pi]", loop_max_angle_rad);
+  require(e, finite_non_negative(loop_query_travel_m) && loop_query_travel_m <= 1000.0,
+          "loop_query_travel_m", "in [0, 1000] m", loop_query_travel_m);
+  require(e, finite_non_negative(loop_search_every_m), "loop_search_every_m", ">= 0", loop_search_every_m);
+  require(e, loop_max_reference_nodes >= 1 && loop_max_reference_nodes <= 100000,
+          "loop_max_reference_nodes", "in [1, 100000]", loop_max_reference_nodes);
+  require(e, std::isfinite(loop_resolution_m) && loop_resolution_m >= 0.01 && loop_resolution_m <= 1.0,
+          "loop_resolution_m", "in [0.01, 1] m", loop_resolution_m);
+  require(e, finite_positive(loop_blur_m) && loop_blur_m <= 10.0 * loop_resolution_m, "loop_blur_m",
+          "in (0, 10 x loop_resolution_m]", loop_blur_m);
+  require(e, std::isfinite(loop_min_score) && loop_min_score > 0.0 && loop_min_score <= 1.0,
+          "loop_min_score", "in (0, 1]", loop_min_score);
+  require(e, std::isfinite(loop_uniqueness_ratio) && loop_uniqueness_ratio > 0.0 && loop_uniqueness_ratio <= 1.0,
+          "loop_uniqueness_ratio", "in (0, 1]", loop_uniqueness_ratio);
+  require(e, finite_non_negative(loop_exclusion_m), "loop_exclusion_m", ">= 0", loop_exclusion_m);
+  require(e, loop_max_evaluations >= 1 && loop_max_evaluations <= 1'000'000'000'000ull,
+          "loop_max_evaluations", "in [1, 1e12]", loop_max_evaluations);
+  for (const auto& [name, v] : {std::pair{"loop_sigma_m", loop_sigma_m}, {"loop_sigma_rad", loop_sigma_rad},
+                                {"chain_sigma_m", chain_sigma_m}, {"chain_sigma_rad", chain_sigma_rad}})
+    require(e, finite_positive(v) && v <= 100.0, name, "in (0, 100]", v);
+  for (const auto& [name, v] : {std::pair{"chain_sigma_per_m", chain_sigma_per_m},
+                                {"chain_sigma_rad_per_m", chain_sigma_rad_per_m},
+                                {"loop_min_correction_m", loop_min_correction_m},
+                                {"loop_min_correction_rad", loop_min_correction_rad}})
+    require(e, finite_non_negative(v) && v <= 100.0, name, "in [0, 100]", v);
+  require(e, finite_positive(loop_max_residual), "loop_max_residual", "> 0", loop_max_residual);
   return e;
 }
 

@@ -17,3 +17,5 @@ rbpf_add_test(particle_budget_test SOURCES particle_budget_test.cpp LIBS rbpf_co
 rbpf_add_test(filter_limits_test SOURCES filter_limits_test.cpp LIBS rbpf_core)
 rbpf_add_test(parallel_for_test SOURCES parallel_for_test.cpp LIBS rbpf_core)
 rbpf_add_test(filter_out_of_memory_test SOURCES filter_out_of_memory_test.cpp LIBS rbpf_core)
+rbpf_add_test(pose_graph_test SOURCES pose_graph_test.cpp LIBS rbpf_core)
+rbpf_add_test(correlative_matcher_test SOURCES correlative_matcher_test.cpp LIBS rbpf_core)

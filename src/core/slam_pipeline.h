@@ -1,0 +1,42 @@
+// SlamPipeline: what `map` and `live` drive, one scan at a time: the particle
+// filter (the local estimate) and, after each of its updates, the loop-closing
+// back-end (LoopCloser), whose corrections the filter goes on from
+// (ParticleFilter::rebase). No I/O, no printing: the app layer turns what it
+// reports into files and messages.
+#pragma once
+
+#include <vector>
+
+#include "core/loop_closer.h"
+#include "core/particle_filter.h"
+#include "core/slam_config.h"
+
+namespace rbpf {
+
+class SlamPipeline {
+ public:
+  // `config` must be valid (SlamConfig::validate()).
+  explicit SlamPipeline(const SlamConfig& config);
+
+  // Feeds one scan (ParticleFilter::process); after an update, with
+  // loop_closure on, searches for a closure and applies an accepted one.
+  // Returns true when the scan caused a filter update. Throws what the filter
+  // throws (std::bad_alloc leaves it read-only, as ParticleFilter says).
+  bool process(const LaserScan& scan);
+  // Whether the latest update moved the path by a loop closure.
+  bool corrected() const { return corrected_; }
+
+  const ParticleFilter& filter() const { return filter_; }
+  ParticleFilter& filter() { return filter_; }
+  const LoopCloser& loop_closer() const { return loops_; }
+  // Closures found since the last call (accepted or rejected), for publishing.
+  std::vector<LoopClosure> take_new_closures() { return loops_.take_new_closures(); }
+
+ private:
+  bool loop_closure_;
+  ParticleFilter filter_;
+  LoopCloser loops_;
+  bool corrected_ = false;
+};
+
+}  // namespace rbpf
