@@ -42,6 +42,7 @@ void add_slam_options(CLI::App* cmd, SlamOptions& o) {
   cmd->add_option("--seed", o.seed, "run seed (default 0)");
   cmd->add_option("--memory-budget", o.memory_budget,
                   "cap the particles to fit, e.g. 1GiB, 512MiB (default: none)");
+  cmd->add_option("--preset", o.preset, "parameter preset: gmapping (GMapping's parameters, no loop closure)");
   cmd->add_option("--config", o.config_file, "JSON file of parameters");
   cmd->add_option("--board", o.board, "board profile: odroid-x2, eeepc-1015, raspberry-pi-4 or a JSON file");
   cmd->add_option("--set", o.assignments, "set a parameter, e.g. --set sigma=0.05");
@@ -76,6 +77,13 @@ void add_publish_options(CLI::App* cmd, PublishOptions& o) {
 
 SlamConfig build_config(const SlamOptions& a) {
   SlamConfig c;
+  if (!a.preset.empty()) {
+    try {
+      apply_preset(a.preset, c);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("--preset: ") + e.what());
+    }
+  }
   if (!a.config_file.empty()) apply_config_file(a.config_file, c);
   if (!a.board.empty()) {
     const BoardProfile board = load_board_profile(a.board, find_board_dir());

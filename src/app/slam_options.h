@@ -1,5 +1,5 @@
 // The filter options `map` and `live` share, and the one place they become a
-// SlamConfig: defaults <- --config file <- --board profile <- --set <- flags.
+// SlamConfig: defaults <- --preset <- --config file <- --board profile <- --set <- flags.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +15,7 @@
 namespace rbpf {
 
 struct SlamOptions {
-  std::string config_file, board, memory_budget;
+  std::string preset, config_file, board, memory_budget;
   std::vector<std::string> assignments;
   std::optional<int> particles, threads;  // empty: not given
   std::optional<std::string> seed;        // checked by parse_seed()

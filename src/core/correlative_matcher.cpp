@@ -173,8 +173,10 @@ CorrelativeMatch correlative_search(const CorrelationGrid& grid,
     }
   if (points.empty() || window.linear_m < 0.0 || window.angular_rad < 0.0) return out;
 
-  // The angular step moves the farthest point by about one cell (Hess et al.).
+  // The angular step moves a point at rotation_range_m (or the farthest, if
+  // nearer) by about one cell (Hess et al.).
   const double r = grid.resolution_m();
+  range = std::min(range, params.rotation_range_m);
   const double step =
       range > r ? std::acos(std::max(-1.0, 1.0 - r * r / (2.0 * range * range))) : window.angular_rad + 1.0;
   const int n_rot = static_cast<int>(std::ceil(window.angular_rad / step));

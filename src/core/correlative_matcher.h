@@ -42,6 +42,10 @@ struct CorrelativeMatcherParams {
   double uniqueness_ratio = 0.9;  // another pose scoring >= ratio x best makes the best ambiguous
   double exclusion_m = 1.0;       // "another pose": its translation more than this from the best's
   double max_point_range_m = 30.0;  // query points farther from the query origin are dropped
+  // The angular step moves a point this far from the origin by one cell
+  // (farther points move more; the blur and a refinement after the search
+  // take that up): fewer rotations than a step sized for the farthest point.
+  double rotation_range_m = 20.0;
   int64_t max_evaluations = 60'000'000;  // point lookups per search (both passes): the time bound
 };
 

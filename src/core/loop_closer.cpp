@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <unordered_set>
 
 #include "core/correlative_matcher.h"
+#include "core/grid_map.h"
 #include "core/scan_points.h"
 
 namespace rbpf {
@@ -64,7 +66,20 @@ std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, do
 
 }  // namespace
 
-LoopCloser::LoopCloser(const SlamConfig& config) : config_(config) {}
+LoopCloser::LoopCloser(const SlamConfig& config) : config_(config), matcher_(scan_matcher_params(config)) {}
+
+Pose2 LoopCloser::refine(const std::vector<Eigen::Vector2d>& reference, const std::vector<Eigen::Vector2d>& query,
+                         const Pose2& found) const {
+  // The search is exact to a cell of its grid (0.1 m); the filter's own
+  // matcher on an endpoint map of the reference at the filter's cell size
+  // climbs from there to the sub-cell optimum, as each particle's match does.
+  GridMap map(config_.delta_m);
+  for (const Eigen::Vector2d& p : reference) map.add_endpoint(p.x(), p.y());
+  ScanPoints points;
+  for (const Eigen::Vector2d& p : thin(query, config_.delta_m)) points.matched.push_back({p.x(), p.y(), p.x(), p.y()});
+  const MatchResult r = matcher_.match(map, found, points);
+  return r.score > matcher_.score(map, found, points) ? r.pose : found;
+}
 
 std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const TrajectoryNode*>& path) {
   if (path.size() < 2) return std::nullopt;
@@ -174,13 +189,21 @@ std::optional<LoopCloser::Found> LoopCloser::search(const std::vector<const Traj
   const CorrelativeMatcherParams params = matcher_params(config_);
   const CorrelationGrid grid(thin(reference, 0.5 * params.resolution_m), params.resolution_m,
                              params.blur_sigma_m, correlation_levels(win.linear_m, params.resolution_m));
-  const CorrelativeMatch m = correlative_search(grid, thin(query, params.resolution_m), win, params);
+  // Two query points per search cell's width are plenty for the search; the
+  // refinement below takes one per map cell.
+  CorrelativeMatch m = correlative_search(grid, thin(query, 2.0 * params.resolution_m), win, params);
   Found f;
+#ifdef RBPF_LOOP_TRACE
+  std::fprintf(stderr, "search u=%d cand=%zu ref=%zu query=%zu win=%.2f ang=%.3f found=%d uniq=%d capped=%d score=%.3f second=%.3f evals=%lld\n",
+               path.back()->update, candidates.size(), reference.size(), query.size(), win.linear_m, win.angular_rad,
+               m.found, m.unique, m.capped, m.score, m.second_score, static_cast<long long>(m.evaluations));
+#endif
   if (m.capped) ++stats_.capped;
   if (!m.found) return f;  // a search, nothing taken (score 0)
   f.score = m.score;
   f.second = m.second_score;
   f.unique = m.unique;
+  if (m.unique) m.pose = refine(reference, query, m.pose);
   // The constraint is tied to the candidate nearest to where the match puts the robot.
   size_t anchor = candidates.front().node;
   double best = distance(path[anchor]->pose, m.pose);

@@ -38,8 +38,11 @@
 #include <optional>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/pose.h"
 #include "core/pose_graph.h"
+#include "core/scan_matcher.h"
 #include "core/slam_config.h"
 #include "core/trajectory_tree.h"
 
@@ -100,11 +103,15 @@ class LoopCloser {
   };
   std::optional<Found> search(const std::vector<const TrajectoryNode*>& path,
                               const std::vector<double>& travel);
+  // `found` climbed to the sub-cell optimum of the query on the reference.
+  Pose2 refine(const std::vector<Eigen::Vector2d>& reference, const std::vector<Eigen::Vector2d>& query,
+               const Pose2& found) const;
   // Optimises the graph of `path` with every accepted edge; returns the poses
   // or nothing when the newest edge was dropped as inconsistent.
   std::optional<std::vector<Pose2>> optimise(const std::vector<const TrajectoryNode*>& path);
 
   SlamConfig config_;
+  ScanMatcher matcher_;
   std::vector<PoseGraphEdge> loop_edges_;  // accepted closures, node indices = update numbers
   std::vector<LoopClosure> closures_;
   size_t published_ = 0;

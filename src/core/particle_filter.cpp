@@ -52,17 +52,6 @@ constexpr int kParallelCopyMin = 64;
 constexpr uint64_t kResamplingStream = ~0ull;
 constexpr uint64_t kProposalStream = 1ull << 40;  // + particle index
 
-ScanMatcherParams matcher_params(const SlamConfig& c) {
-  ScanMatcherParams p;
-  p.sigma = c.sigma;
-  p.lsigma = c.lsigma;
-  p.kernel_size = c.kernel_size;
-  p.lstep_m = c.lstep_m;
-  p.astep_rad = c.astep_rad;
-  p.iterations = c.iterations;
-  p.free_cell_check = c.free_cell_check;
-  return p;
-}
 
 }  // namespace
 
@@ -70,7 +59,7 @@ ParticleFilter::ParticleFilter(const SlamConfig& config)
     : config_(config),
       threads_(resolve_threads(config.threads)),
       motion_(MotionNoise{config.srr, config.srt, config.str, config.stt}),
-      matcher_(matcher_params(config)),
+      matcher_(scan_matcher_params(config)),
       proposal_params_{config.llsamplerange, config.llsamplestep, config.lasamplerange,
                        config.lasamplestep},
       budget_(config.memory_budget_bytes, config.particles),

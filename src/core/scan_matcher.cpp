@@ -7,6 +7,18 @@
 #include "core/beam_score.h"
 
 namespace rbpf {
+
+ScanMatcherParams scan_matcher_params(const SlamConfig& c) {
+  ScanMatcherParams p;
+  p.sigma = c.sigma;
+  p.lsigma = c.lsigma;
+  p.kernel_size = c.kernel_size;
+  p.lstep_m = c.lstep_m;
+  p.astep_rad = c.astep_rad;
+  p.iterations = c.iterations;
+  p.free_cell_check = c.free_cell_check;
+  return p;
+}
 namespace {
 
 // exp(x) for the beam score. With the default kernel and sigma the argument is

@@ -31,6 +31,7 @@
 #include "core/grid_map.h"
 #include "core/pose.h"
 #include "core/scan_points.h"
+#include "core/slam_config.h"
 
 namespace rbpf {
 
@@ -43,6 +44,9 @@ struct ScanMatcherParams {
   int iterations = 5;
   bool free_cell_check = false;
 };
+
+// The matcher's fields of a SlamConfig.
+ScanMatcherParams scan_matcher_params(const SlamConfig& config);
 
 struct ScoreAndLikelihood {
   double score = 0.0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/pose.h"
 
@@ -116,6 +117,36 @@ std::vector<std::string> SlamConfig::validate() const {
     require(e, finite_non_negative(v) && v <= 100.0, name, "in [0, 100]", v);
   require(e, finite_positive(loop_max_residual), "loop_max_residual", "> 0", loop_max_residual);
   return e;
+}
+
+std::vector<std::string> preset_names() { return {"gmapping"}; }
+
+void apply_preset(const std::string& name, SlamConfig& c) {
+  if (name != "gmapping") throw std::invalid_argument("unknown preset '" + name + "' (known: gmapping)");
+  // slam_gmapping's parameters, as its ROS node sets them.
+  c.particles = 30;
+  c.linear_update_m = 1.0;
+  c.angular_update_rad = 0.5;
+  c.temporal_update_s = -1.0;
+  c.srr = 0.1, c.srt = 0.2, c.str = 0.1, c.stt = 0.2;
+  c.sample_every_scan = true;
+  c.sigma = 0.05;
+  c.kernel_size = 1;
+  c.lstep_m = 0.05;
+  c.astep_rad = 0.05;
+  c.iterations = 5;
+  c.lsigma = 0.075;
+  c.ogain = 3.0;
+  c.lskip = 0;
+  c.minimum_score = 0.0;
+  c.free_cell_check = false;
+  c.match_from_odometry = false;
+  c.improved_proposal = false;
+  c.llsamplerange = 0.01, c.llsamplestep = 0.01, c.lasamplerange = 0.005, c.lasamplestep = 0.005;
+  c.resample_threshold = 0.5;
+  c.delta_m = 0.05;
+  c.occupied_threshold = 0.25;
+  c.loop_closure = false;
 }
 
 }  // namespace rbpf

@@ -108,4 +108,13 @@ struct SlamConfig {
   std::vector<std::string> validate() const;
 };
 
+// Names of the presets apply_preset() knows: "gmapping".
+std::vector<std::string> preset_names();
+// Sets the fields a preset fixes and leaves the rest. "gmapping": GMapping's
+// ROS defaults for every parameter it has (the motion noise, matcher,
+// likelihood, update policy, resampling and map cell), and no loop closure:
+// the filter as GMapping runs it, for comparisons one flag away. Throws
+// std::invalid_argument naming the known presets for another name.
+void apply_preset(const std::string& name, SlamConfig& config);
+
 }  // namespace rbpf
