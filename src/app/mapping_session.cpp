@@ -80,6 +80,9 @@ void MappingSession::process_scan(const LaserScan& scan, const NodeCounters& cou
     if (s.particle_changes.back().to < s.particle_changes.back().from) release_free_memory();
   }
   if (publisher_ && s.updates > updates_seen_) publisher_->on_update(pipeline_.filter(), with_rss(counters));
+  if (publisher_ && s.updates > updates_seen_)
+    publisher_->on_closures(pipeline_.filter(), pipeline_.take_new_closures(), pipeline_.corrected(),
+                            with_rss(counters));
   updates_seen_ = s.updates;
 }
 

@@ -8,6 +8,7 @@
 
 #include "lcm/input_decoder.h"
 #include "lcm/tile_codec.h"
+#include "rbpf_lcm/loop_closure_t.hpp"
 #include "rbpf_lcm/map_info_t.hpp"
 #include "rbpf_lcm/map_tiles_t.hpp"
 #include "rbpf_lcm/particle_cloud_t.hpp"
@@ -102,6 +103,50 @@ void SlamPublisher::on_update(const ParticleFilter& filter, const NodeCounters& 
     publish_map(filter, filter.best_map(), keyframe);
   }
   publish_status(filter, counters, false);
+}
+
+void SlamPublisher::on_closures(const ParticleFilter& filter, const std::vector<LoopClosure>& closures,
+                                bool corrected, const NodeCounters& counters) {
+  if ((closures.empty() && !corrected) || filter.particles().empty()) return;
+  const std::vector<const TrajectoryNode*> path = lineage(filter.particles()[filter.best_index()].node.get());
+  auto node_at = [&](int update) -> const TrajectoryNode* {
+    if (update < 0 || static_cast<size_t>(update) >= path.size()) return nullptr;
+    const TrajectoryNode* n = path[static_cast<size_t>(update)];  // path[u]: the node of update u
+    return n && n->update == update ? n : nullptr;
+  };
+  for (const LoopClosure& c : closures) {
+    rbpf_lcm::loop_closure_t m;
+    const TrajectoryNode* current = node_at(c.update);
+    m.utime = current && current->scan ? utime_of(current->scan->timestamp_s) : utime_of_last_scan(filter);
+    m.update = c.update;
+    m.anchor_update = c.anchor_update;
+    // The anchor as the path has it now; should the path lack the node, where
+    // the match puts it from the current pose.
+    const TrajectoryNode* anchor = node_at(c.anchor_update);
+    const Pose2 a = anchor ? anchor->pose : compose(c.pose_after, inverse(c.measured));
+    m.anchor_x_m = a.x;
+    m.anchor_y_m = a.y;
+    m.anchor_theta_rad = a.theta;
+    m.before_x_m = c.pose_before.x;
+    m.before_y_m = c.pose_before.y;
+    m.before_theta_rad = c.pose_before.theta;
+    m.after_x_m = c.pose_after.x;
+    m.after_y_m = c.pose_after.y;
+    m.after_theta_rad = c.pose_after.theta;
+    m.measured_x_m = c.measured.x;
+    m.measured_y_m = c.measured.y;
+    m.measured_theta_rad = c.measured.theta;
+    m.score = c.score;
+    m.second_score = c.second_score;
+    m.accepted = c.accepted;
+    publish("LOOP_CLOSURE", m);
+  }
+  // The whole map moved: every tile, then (publish_map) the corrected path,
+  // and a status naming the new map version.
+  if (corrected) {
+    publish_map(filter, filter.best_map(), true);
+    publish_status(filter, counters, false);
+  }
 }
 
 void SlamPublisher::finish(const ParticleFilter& filter, const MapImage& final_map, const NodeCounters& counters) {

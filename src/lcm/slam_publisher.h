@@ -9,6 +9,12 @@
 //   MAP_TILES  rbpf_lcm.map_tiles_t       that version's tiles: the changed ones, or
 //                                         all of them every keyframe_every_maps maps
 //   PATH       rbpf_lcm.path_t            with every map version
+//   LOOP_CLOSURE rbpf_lcm.loop_closure_t  each closure the back-end found (accepted
+//                                         or rejected), after that update's status;
+//                                         after a correction (the path moved, the
+//                                         map was rebuilt) a map keyframe, its PATH
+//                                         and a STATUS follow, whatever
+//                                         map_every_updates says
 // The last map of a run is a keyframe of the map that `map.pgm` holds.
 #pragma once
 
@@ -17,7 +23,9 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "core/loop_closer.h"
 #include "core/map_image.h"
 #include "core/particle_filter.h"
 #include "lcm/map_tiler.h"
@@ -64,6 +72,14 @@ class SlamPublisher {
 
   // After a filter update: pose, particles, status, and a map when one is due.
   void on_update(const ParticleFilter& filter, const NodeCounters& counters);
+  // After on_update() for the same update: each of `closures` (what
+  // SlamPipeline::take_new_closures() returned) on LOOP_CLOSURE, with the
+  // anchor's pose from the best particle's path; then, when `corrected`
+  // (SlamPipeline::corrected()), the corrected map as a keyframe, the
+  // corrected path, and a status naming that map version. Nothing when there
+  // is neither.
+  void on_closures(const ParticleFilter& filter, const std::vector<LoopClosure>& closures, bool corrected,
+                   const NodeCounters& counters);
   // At the end of a run: `final_map` as a keyframe, the path, and a status
   // with finished = true.
   void finish(const ParticleFilter& filter, const MapImage& final_map, const NodeCounters& counters);

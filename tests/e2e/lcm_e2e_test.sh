@@ -6,7 +6,9 @@
 #      after the final keyframe;
 #   3. a CARMEN log -> carmen2lcm -> lcm-logplayer -> `rbpf-slam live` gives the
 #      trajectory and map of `rbpf-slam map` on the log when nothing is dropped;
-#   4. --realtime paces the run by the log's timestamps.
+#   4. --realtime paces the run by the log's timestamps;
+#   5. a run with loop closures: the monitor receives each one (and ignores a
+#      garbage LOOP_CLOSURE message), its map is still the node's.
 # Usage: lcm_e2e_test.sh RBPF_SLAM CARMEN2LCM PYTHON MONITOR
 # (the binaries may be qemu wrappers: the node then runs emulated, the monitor
 # and lcm-logplayer on the host). Exit 77 (skipped) without the Python tools.
@@ -69,5 +71,36 @@ t0=$(date +%s.%N)
 t1=$(date +%s.%N)
 took=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
 check "--realtime takes the log's time ($took s for a 6 s log)" awk -v t="$took" 'BEGIN { exit !(t >= 5) }'
+
+# 5: loop closures. Whether the simulated office run closes a loop depends on
+# the filter and the world, so the closure checks follow its summary.json.
+"$bin" simulate --world office --out "$tmp/office.clf" --duration 300 > /dev/null || { echo "FAIL: simulate office"; exit 1; }
+u=$(url 5)
+"$python" "$monitor" --lcm-url "$u" --exit-on-finish --timeout 300 --save-map "$tmp/monloop" \
+    --snapshot "$tmp/monloop.png" > "$tmp/monloop.log" 2>&1 &
+mon=$!
+for _ in $(seq 50); do grep -q listening "$tmp/monloop.log" && break; sleep 0.2; done
+"$python" -c "import lcm, sys; lc = lcm.LCM(sys.argv[1]); lc.publish('RBPF_LOOP_CLOSURE', b'junk'); \
+lc.publish('RBPF_LOOP_CLOSURE', bytes(4096))" "$u"
+"$bin" map "$tmp/office.clf" --out "$tmp/loop" --particles 8 --publish --lcm-url "$u" --map-every 4 \
+    --keyframe-every 5 --set loop_min_travel_m=20 --quiet
+check "map --publish exits 0 (loop closures)" test $? -eq 0
+wait "$mon"
+check "monitor saw the run finish (loop closures)" test $? -eq 0
+cat "$tmp/monloop.log"
+check "monitor ignored the garbage LOOP_CLOSURE messages" grep -q ", 2 rejected messages" "$tmp/monloop.log"
+check "monitor's map.pgm is the node's (loop closures)" cmp "$tmp/loop/map.pgm" "$tmp/monloop/map.pgm"
+read -r accepted nclosures < <("$python" -c "import json, sys; l = json.load(open(sys.argv[1]))['loop_closure']; \
+print(l['accepted'], len(l['closures']))" "$tmp/loop/summary.json")
+if [ "${accepted:-0}" -gt 0 ]; then
+  check "monitor received the $accepted accepted closures ($((nclosures - accepted)) rejected)" \
+      grep -q ", $accepted loop closures ($((nclosures - accepted)) rejected)" "$tmp/monloop.log"
+  check "monitor's loop_closures.txt lists them" test "$(grep -vc '^#' "$tmp/monloop/loop_closures.txt")" -eq "$accepted"
+  check "summary.json counts the LOOP_CLOSURE messages" "$python" -c "import json, sys; \
+j = json.load(open(sys.argv[1])); sys.exit(j['lcm']['channels']['RBPF_LOOP_CLOSURE']['messages'] != $nclosures)" \
+      "$tmp/loop/summary.json"
+else
+  echo "note: the office run closed no loop (summary.json loop_closure.accepted = ${accepted:-?}): closure checks skipped"
+fi
 
 finish

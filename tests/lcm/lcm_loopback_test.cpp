@@ -1,13 +1,17 @@
 // The LCM bridge over loopback multicast (ttl=0), in one process: the
-// publisher's tiles rebuild the node's final map exactly, and LiveInput pairs
-// laser with odometry, drops when busy, and ignores bad messages.
+// publisher's tiles rebuild the node's final map exactly, a loop closure goes
+// out followed (after a correction) by a keyframe and the path, and LiveInput
+// pairs laser with odometry, drops when busy, and ignores bad messages.
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <set>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
@@ -15,11 +19,14 @@
 #include "bot_core/planar_lidar_t.hpp"
 #include "bot_core/pose_t.hpp"
 #include "io/carmen_reader.h"
+#include "lcm/input_decoder.h"
 #include "lcm/live_input.h"
 #include "lcm/slam_publisher.h"
 #include "lcm/tile_codec.h"
+#include "rbpf_lcm/loop_closure_t.hpp"
 #include "rbpf_lcm/map_info_t.hpp"
 #include "rbpf_lcm/map_tiles_t.hpp"
+#include "rbpf_lcm/path_t.hpp"
 #include "rbpf_lcm/slam_status_t.hpp"
 #include "sim/simulator.h"
 
@@ -116,6 +123,150 @@ TEST(LcmLoopbackTest, PublishedTilesRebuildTheFinalMap) {
   EXPECT_EQ(rebuilt.cells, final_map.cells);
   // Every message stays within one UDP datagram.
   for (const auto& [channel, t] : publisher.traffic()) EXPECT_GT(t.messages, 0u) << channel;
+  std::filesystem::remove_all(dir);
+}
+
+// Every message on the publisher's channels, in arrival order, undecoded.
+struct Recorder {
+  std::vector<std::pair<std::string, std::vector<uint8_t>>> messages;
+  void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    const auto* b = static_cast<const uint8_t*>(rbuf->data);
+    messages.emplace_back(channel, std::vector<uint8_t>(b, b + rbuf->data_size));
+  }
+  std::vector<std::string> channels(size_t from = 0) const {
+    std::vector<std::string> out;
+    for (size_t i = from; i < messages.size(); ++i) out.push_back(messages[i].first);
+    return out;
+  }
+  template <class Message>
+  Message decode(size_t i) const {
+    Message m;
+    const std::vector<uint8_t>& b = messages.at(i).second;
+    EXPECT_EQ(m.decode(b.data(), 0, static_cast<int>(b.size())), static_cast<int>(b.size())) << messages[i].first;
+    return m;
+  }
+};
+
+TEST(LcmLoopbackTest, LoopClosureThenKeyframeAndPath) {
+  const auto dir = std::filesystem::temp_directory_path() / ("rbpf_lcm_closure_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  SimulatorOptions sim;
+  sim.duration_s = 20.0;
+  simulate(sim, (dir / "sim.clf").string(), (dir / "gt.txt").string(), (dir / "sim.relations").string());
+
+  PublishOptions po;
+  po.lcm_url = test_url(3);
+  po.map_every_updates = 1000000;  // only update 1 is a map: any later one comes from the closure
+  lcm::LCM rx(po.lcm_url);
+  ASSERT_TRUE(rx.good());
+  Recorder rec;
+  rx.subscribe("RBPF_.*", &Recorder::on_message, &rec);
+  auto drain = [&] { while (rx.handleTimeout(50) > 0) {} };
+
+  SlamConfig config;
+  config.particles = 4;
+  ParticleFilter filter(config);
+  SlamPublisher publisher(po);
+  CarmenReader reader((dir / "sim.clf").string());
+  LaserScan scan;
+  NodeCounters counters;
+  counters.source = "test";
+  while (reader.next_scan(scan)) {
+    if (filter.process(scan)) publisher.on_update(filter, counters);
+  }
+  drain();
+  const std::vector<const TrajectoryNode*> path = lineage(filter.particles()[filter.best_index()].node.get());
+  ASSERT_GE(path.size(), 6u);
+  ASSERT_EQ(publisher.map_version(), 1);
+
+  // Nothing found, nothing moved: nothing goes out.
+  size_t before = rec.messages.size();
+  publisher.on_closures(filter, {}, false, counters);
+  drain();
+  EXPECT_EQ(rec.messages.size(), before);
+
+  // A rejected closure: the message alone, no map.
+  LoopClosure rejected;
+  rejected.update = static_cast<int>(path.size()) - 1;
+  rejected.anchor_update = 1;
+  rejected.score = 0.7;
+  rejected.second_score = 0.68;
+  rejected.pose_before = rejected.pose_after = path.back()->pose;
+  before = rec.messages.size();
+  publisher.on_closures(filter, {rejected}, false, counters);
+  drain();
+  ASSERT_EQ(rec.channels(before), std::vector<std::string>{"RBPF_LOOP_CLOSURE"});
+  EXPECT_FALSE(rec.decode<rbpf_lcm::loop_closure_t>(before).accepted);
+  EXPECT_EQ(publisher.map_version(), 1);
+
+  // An accepted closure that corrected the path: closure, keyframe, path, status.
+  LoopClosure c;
+  c.update = static_cast<int>(path.size()) - 1;
+  c.anchor_update = 2;
+  c.measured = {0.5, -0.25, 0.125};
+  c.score = 0.875;
+  c.second_score = 0.5;
+  c.accepted = true;
+  c.pose_before = {path.back()->pose.x + 0.75, path.back()->pose.y - 0.5, path.back()->pose.theta + 0.0625};
+  c.pose_after = path.back()->pose;
+  before = rec.messages.size();
+  publisher.on_closures(filter, {c}, true, counters);
+  drain();
+  const std::vector<std::string> got = rec.channels(before);
+  ASSERT_GE(got.size(), 5u);
+  EXPECT_EQ(got.front(), "RBPF_LOOP_CLOSURE");
+  EXPECT_EQ(got[1], "RBPF_MAP_INFO");
+  EXPECT_EQ(got[got.size() - 2], "RBPF_PATH");
+  EXPECT_EQ(got.back(), "RBPF_STATUS");
+  for (size_t i = 2; i + 2 < got.size(); ++i) EXPECT_EQ(got[i], "RBPF_MAP_TILES") << i;
+
+  const auto m = rec.decode<rbpf_lcm::loop_closure_t>(before);
+  EXPECT_EQ(m.utime, utime_of(path.back()->scan->timestamp_s));
+  EXPECT_EQ(m.update, c.update);
+  EXPECT_EQ(m.anchor_update, 2);
+  EXPECT_EQ(m.anchor_x_m, path[2]->pose.x);
+  EXPECT_EQ(m.anchor_y_m, path[2]->pose.y);
+  EXPECT_EQ(m.anchor_theta_rad, path[2]->pose.theta);
+  EXPECT_EQ(m.before_x_m, c.pose_before.x);
+  EXPECT_EQ(m.before_y_m, c.pose_before.y);
+  EXPECT_EQ(m.before_theta_rad, c.pose_before.theta);
+  EXPECT_EQ(m.after_x_m, c.pose_after.x);
+  EXPECT_EQ(m.after_y_m, c.pose_after.y);
+  EXPECT_EQ(m.after_theta_rad, c.pose_after.theta);
+  EXPECT_EQ(m.measured_x_m, 0.5);
+  EXPECT_EQ(m.measured_y_m, -0.25);
+  EXPECT_EQ(m.measured_theta_rad, 0.125);
+  EXPECT_EQ(m.score, 0.875);
+  EXPECT_EQ(m.second_score, 0.5);
+  EXPECT_TRUE(m.accepted);
+
+  const auto info = rec.decode<rbpf_lcm::map_info_t>(before + 1);
+  EXPECT_TRUE(info.keyframe);
+  EXPECT_EQ(info.version, 2);
+  EXPECT_EQ(info.nbatches, static_cast<int>(got.size()) - 4);
+  MapReceiver receiver;
+  receiver.on_info(nullptr, "", &info);
+  for (size_t i = 2; i + 2 < got.size(); ++i) {
+    const auto t = rec.decode<rbpf_lcm::map_tiles_t>(before + i);
+    EXPECT_TRUE(t.keyframe);
+    EXPECT_EQ(t.version, 2);
+    receiver.on_tiles(nullptr, "", &t);
+  }
+  const MapImage map = filter.best_map();
+  EXPECT_EQ(receiver.map.image().cells, map.cells);  // the whole map, from the keyframe alone
+  const auto p = rec.decode<rbpf_lcm::path_t>(before + got.size() - 2);
+  ASSERT_EQ(p.n, static_cast<int>(path.size()));
+  EXPECT_EQ(p.x_m.back(), static_cast<float>(path.back()->pose.x));
+  EXPECT_EQ(p.y_m.back(), static_cast<float>(path.back()->pose.y));
+  const auto st = rec.decode<rbpf_lcm::slam_status_t>(before + got.size() - 1);
+  EXPECT_EQ(st.map_version, 2);
+  EXPECT_FALSE(st.finished);
+  EXPECT_EQ(publisher.map_version(), 2);
+
+  const ChannelTraffic& t = publisher.traffic().at("RBPF_LOOP_CLOSURE");
+  EXPECT_EQ(t.messages, 2u);
+  EXPECT_EQ(t.max_bytes, static_cast<size_t>(m.getEncodedSize()));
+  EXPECT_EQ(t.bytes, 2 * t.max_bytes);
   std::filesystem::remove_all(dir);
 }
 
