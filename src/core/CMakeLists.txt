@@ -11,6 +11,8 @@ add_library(rbpf_core STATIC
   trajectory_tree.cpp
   occupancy_grid.cpp
   particle_budget.cpp
+  memory_account.cpp
+  trajectory_interpolation.cpp
   particle_filter.cpp
   pose_graph.cpp
   correlative_matcher.cpp

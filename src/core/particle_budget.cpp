@@ -23,4 +23,10 @@ int ParticleBudget::next_count(uint64_t held_bytes, uint64_t reserve_bytes, int 
   return current;
 }
 
+int ParticleBudget::plan(uint64_t held_bytes, uint64_t reserve_bytes, int current) {
+  const uint64_t growth = held_bytes > last_held_bytes_ ? held_bytes - last_held_bytes_ : 0;
+  last_held_bytes_ = held_bytes;
+  return next_count(held_bytes + growth, reserve_bytes, current);
+}
+
 }  // namespace rbpf

@@ -30,8 +30,15 @@ class ParticleBudget {
   // The particle count to resample to next; held_bytes is what the filter
   // expects to hold after the next update.
   int next_count(uint64_t held_bytes, uint64_t reserve_bytes, int current) const;
+  // The planner the filter calls after each update with what it holds now:
+  // the next update will add about what this one did (new copy-on-write
+  // tiles), so it decides on held + that growth. set_baseline() gives the
+  // memory before the first update (its growth is measured from there).
+  int plan(uint64_t held_bytes, uint64_t reserve_bytes, int current);
+  void set_baseline(uint64_t held_bytes) { last_held_bytes_ = held_bytes; }
 
  private:
+  uint64_t last_held_bytes_ = 0;
   uint64_t budget_bytes_;
   int requested_;
 };

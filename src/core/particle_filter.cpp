@@ -35,10 +35,6 @@ int resolve_threads(int requested) {
 #endif
 }
 
-size_t scan_bytes(const LaserScan& s) {
-  return sizeof(LaserScan) + s.ranges_m.capacity() * sizeof(float) + 32;  // + control block
-}
-
 // A parallel region costs a few microseconds to start, and on a loaded
 // machine a thread that was descheduled makes the others wait for it. Steps
 // whose work per particle is tiny run in parallel only when there are enough
@@ -109,7 +105,7 @@ bool ParticleFilter::process_scan(const LaserScan& input) {
   auto keep = [&] {  // the scan as the trajectory tree keeps it
     auto copy = std::make_shared<LaserScan>(input);
     copy->odometry = odometry;
-    kept_scan_bytes_ += scan_bytes(*copy);
+    memory_.add_kept_scan(*copy);
     return std::shared_ptr<const LaserScan>(std::move(copy));
   };
 
@@ -168,9 +164,9 @@ void ParticleFilter::initialise(const std::shared_ptr<const LaserScan>& scan,
                                 const ScanPoints& points) {
   // The map frame is the odometry frame at the first scan, so maps and
   // trajectories line up with the raw odometry.
-  Particle first(config_.delta_m, tile_memory_.get(), block_memory_.get());
+  Particle first(config_.delta_m, memory_.tiles(), memory_.blocks());
   first.pose = scan->odometry;
-  first.node = allocate_counted<TrajectoryNode>(node_memory_.get(), first.pose, 0, scan, nullptr);
+  first.node = allocate_counted<TrajectoryNode>(memory_.nodes(), first.pose, 0, scan, nullptr);
   particles_.assign(1, first);
   integrate(points);
   // All particles start from this one and share its map tiles.
@@ -181,7 +177,7 @@ void ParticleFilter::initialise(const std::shared_ptr<const LaserScan>& scan,
   initialised_ = true;
   stats_.updates = 1;
   // The first update's growth is measured from here, not from nothing.
-  if (budget_.enabled()) last_held_bytes_ = memory().total_bytes();
+  if (budget_.enabled()) budget_.set_baseline(memory().total_bytes());
 }
 
 void ParticleFilter::sample_motion(const Pose2& odom_from, const Pose2& odom_to) {
@@ -267,7 +263,7 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   {  // every particle gets this update's node, or (out of memory) none does
     std::vector<std::shared_ptr<const TrajectoryNode>> nodes(n);
     for (size_t i = 0; i < n; ++i)
-      nodes[i] = allocate_counted<TrajectoryNode>(node_memory_.get(), particles_[i].pose, update_, scan,
+      nodes[i] = allocate_counted<TrajectoryNode>(memory_.nodes(), particles_[i].pose, update_, scan,
                                                   particles_[i].node);
     for (size_t i = 0; i < n; ++i) particles_[i].node = std::move(nodes[i]);
   }
@@ -285,7 +281,7 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   RandomStream rng(config_.seed, kResamplingStream, static_cast<uint64_t>(update_));
   const std::vector<int> picked = low_variance_resample(w, count, rng.uniform());
   std::vector<Particle> next(static_cast<size_t>(count),
-                             Particle(config_.delta_m, tile_memory_.get(), block_memory_.get()));
+                             Particle(config_.delta_m, memory_.tiles(), memory_.blocks()));
   parallel_for(count, threads_, count >= kParallelCopyMin, Schedule::kStatic, [&](int i) {
     Particle& p = next[static_cast<size_t>(i)];
     p = particles_[static_cast<size_t>(picked[static_cast<size_t>(i)])];
@@ -323,9 +319,9 @@ void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
   const Clock::time_point t0 = Clock::now();
   // The corrected past, shared by every particle from now on.
   std::shared_ptr<const TrajectoryNode> past;
-  GridMap map(config_.delta_m, tile_memory_.get(), block_memory_.get());
+  GridMap map(config_.delta_m, memory_.tiles(), memory_.blocks());
   for (size_t u = 0; u + 1 < path.size(); ++u)
-    past = allocate_counted<TrajectoryNode>(node_memory_.get(), path_poses[u], path[u]->update, path[u]->scan,
+    past = allocate_counted<TrajectoryNode>(memory_.nodes(), path_poses[u], path[u]->update, path[u]->scan,
                                             past);
   for (size_t u = 0; u < path.size(); ++u) {
     const ScanPoints points = make_scan_points(*path[u]->scan, config_);
@@ -337,7 +333,7 @@ void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
   std::vector<std::shared_ptr<const TrajectoryNode>> nodes(particles_.size());
   for (size_t i = 0; i < particles_.size(); ++i) {
     const TrajectoryNode& leaf = *particles_[i].node;
-    nodes[i] = allocate_counted<TrajectoryNode>(node_memory_.get(), compose(correction, leaf.pose), leaf.update,
+    nodes[i] = allocate_counted<TrajectoryNode>(memory_.nodes(), compose(correction, leaf.pose), leaf.update,
                                                 leaf.scan, past);
   }
   std::vector<GridMap> maps(particles_.size(), map);  // copies share every tile
@@ -375,29 +371,7 @@ std::vector<TimedPose> ParticleFilter::best_trajectory() const {
 }
 
 std::vector<TimedPose> ParticleFilter::trajectory_of(size_t particle) const {
-  std::vector<TimedPose> out;
-  const std::vector<const TrajectoryNode*> path = lineage(particles_.at(particle).node.get());
-  out.reserve(scans_.size());
-  // A scan between updates u and u+1 is placed twice: forward from x_u and
-  // backward from x_{u+1}, each composed with the odometry in between, and the
-  // two are blended in proportion to time, so the path has no jumps at
-  // updates. Scans after the last update use the forward placement alone.
-  auto place = [&](size_t u, const Pose2& odometry) {
-    return compose(path[u]->pose, between(path[u]->scan->odometry, odometry));
-  };
-  for (const ScanRecord& r : scans_) {
-    const size_t u = static_cast<size_t>(r.update);
-    Pose2 x = place(u, r.odometry);
-    if (u + 1 < path.size()) {
-      const double t0 = path[u]->scan->timestamp_s, t1 = path[u + 1]->scan->timestamp_s;
-      const double f = t1 > t0 ? std::clamp((r.timestamp_s - t0) / (t1 - t0), 0.0, 1.0) : 0.0;
-      const Pose2 b = place(u + 1, r.odometry);
-      x = {x.x + f * (b.x - x.x), x.y + f * (b.y - x.y),
-           normalize_angle(x.theta + f * normalize_angle(b.theta - x.theta))};
-    }
-    out.push_back({r.timestamp_s, x});
-  }
-  return out;
+  return interpolate_path(lineage(particles_.at(particle).node.get()), scans_);
 }
 
 MapImage ParticleFilter::best_map() const {
@@ -420,42 +394,17 @@ void ParticleFilter::account_memory() {
   }
   if (!budget_.enabled()) return;
   const size_t reserve = map_reserve_bytes();
-  // The next update will add about what this one did (new copy-on-write
-  // tiles): decide on the memory expected then, not the memory now.
-  const size_t growth = held > last_held_bytes_ ? held - last_held_bytes_ : 0;
-  last_held_bytes_ = held;
-  target_particles_ = budget_.next_count(held + growth, reserve, n);
+  target_particles_ = budget_.plan(held, reserve, n);
   if (n == 1 && held > budget_.usable_bytes(reserve)) stats_.over_budget_with_one_particle = true;
 }
 
 size_t ParticleFilter::map_reserve_bytes() const {
   if (particles_.empty()) return 0;
-  // render_map: 4 B of counts and 1 B of image per cell, 1 B per pixel when
-  // written, and a 40 B ray for each 4 B range kept. Its grid spans the best
-  // map's endpoints (and the laser positions among them) plus one cell each
-  // way: the tiles' bounding box with a one-cell ring.
-  // In 64 bits, saturated: a 32-bit size_t wraps from ~1.3 km x 1.3 km at 5 cm.
-  const GridMap& map = particles_[best_index()].map;
-  const double cells = static_cast<double>(map.extent_width_cells() + 2) *
-                       static_cast<double>(map.extent_height_cells() + 2);
-  const double bytes = cells * 6.0 + static_cast<double>(kept_scan_bytes_) * 10.0;
-  const double most = static_cast<double>(std::numeric_limits<size_t>::max());
-  return bytes >= most ? std::numeric_limits<size_t>::max() : static_cast<size_t>(bytes);
+  return memory_.map_reserve_bytes(particles_[best_index()].map);
 }
 
 FilterMemory ParticleFilter::memory() const {
-  FilterMemory m;
-  m.unique_tiles = static_cast<size_t>(tile_memory_->objects.load());
-  m.tile_bytes = static_cast<size_t>(tile_memory_->bytes.load());
-  m.unique_blocks = static_cast<size_t>(block_memory_->objects.load());
-  m.tile_index_bytes = static_cast<size_t>(block_memory_->bytes.load());
-  for (const Particle& p : particles_) m.tile_index_bytes += p.map.index_bytes();
-  m.tile_index_bytes += particles_.capacity() * sizeof(Particle);
-  m.trajectory_nodes = static_cast<size_t>(node_memory_->objects.load());
-  // Every surviving lineage passes through every update, so each update's scan stays.
-  m.trajectory_bytes = static_cast<size_t>(node_memory_->bytes.load()) + kept_scan_bytes_;
-  m.scan_record_bytes = scans_.capacity() * sizeof(ScanRecord);
-  return m;
+  return memory_.measure(particles_, scans_.capacity() * sizeof(ScanRecord));
 }
 
 }  // namespace rbpf

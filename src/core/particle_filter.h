@@ -23,26 +23,19 @@
 #include "core/grid_map.h"
 #include "core/laser_scan.h"
 #include "core/map_image.h"
+#include "core/memory_account.h"
 #include "core/memory_counter.h"
 #include "core/motion_model.h"
+#include "core/particle.h"
 #include "core/particle_budget.h"
 #include "core/proposal.h"
 #include "core/scan_matcher.h"
 #include "core/slam_config.h"
+#include "core/trajectory_interpolation.h"
 #include "core/trajectory_tree.h"
 
 namespace rbpf {
 
-struct Particle {
-  Pose2 pose;
-  GridMap map;
-  double log_weight = 0.0;              // Σ log p(z|x) since the last resampling
-  double lineage_log_likelihood = 0.0;  // Σ log p(z|x) over the whole path
-  std::shared_ptr<const TrajectoryNode> node;
-
-  Particle(double delta_m, MemoryCounter* tile_counter, MemoryCounter* block_counter)
-      : map(delta_m, tile_counter, block_counter) {}
-};
 
 // Wall-clock seconds spent in each step, summed over the run.
 struct PhaseTimes {
@@ -92,19 +85,6 @@ struct FilterStats {
   std::vector<MemorySample> memory_trace;  // every kMemoryTraceEvery updates
 };
 
-// The memory the filter holds, counted from its data structures.
-struct FilterMemory {
-  size_t unique_tiles = 0;    // map tiles, each counted once however many particles share it
-  size_t tile_bytes = 0;
-  size_t unique_blocks = 0;     // blocks of tile pointers, each counted once
-  size_t tile_index_bytes = 0;  // the blocks and every particle's block index
-  size_t trajectory_nodes = 0;
-  size_t trajectory_bytes = 0;  // nodes and the scans they keep
-  size_t scan_record_bytes = 0;
-  size_t total_bytes() const {
-    return tile_bytes + tile_index_bytes + trajectory_bytes + scan_record_bytes;
-  }
-};
 
 class ParticleFilter {
  public:
@@ -169,12 +149,6 @@ class ParticleFilter {
   int requested_particles() const { return config_.particles; }
 
  private:
-  struct ScanRecord {
-    double timestamp_s;
-    Pose2 odometry;
-    int update;  // the last update at or before this scan
-  };
-
   bool process_scan(const LaserScan& input);
   bool update_due(const LaserScan& scan) const;
   void initialise(const std::shared_ptr<const LaserScan>& scan, const ScanPoints& points);
@@ -189,11 +163,8 @@ class ParticleFilter {
 
   SlamConfig config_;
   int threads_;
-  // Live bytes of tiles, blocks and trajectory nodes; declared before everything that
-  // holds them, so it is destroyed last.
-  std::unique_ptr<MemoryCounter> tile_memory_ = std::make_unique<MemoryCounter>();
-  std::unique_ptr<MemoryCounter> block_memory_ = std::make_unique<MemoryCounter>();
-  std::unique_ptr<MemoryCounter> node_memory_ = std::make_unique<MemoryCounter>();
+  // Declared before everything it counts, so it is destroyed last.
+  MemoryAccount memory_;
   MotionModel motion_;
   ScanMatcher matcher_;
   ProposalParams proposal_params_;
@@ -212,8 +183,6 @@ class ParticleFilter {
   double angular_since_update_rad_ = 0.0;
   double last_update_time_s_ = 0.0;
   int update_ = 0;
-  size_t kept_scan_bytes_ = 0;
-  size_t last_held_bytes_ = 0;  // filter memory after the previous update
 };
 
 }  // namespace rbpf
