@@ -1,4 +1,5 @@
-// rbpf-slam simulate [--world NAME] --out LOG: a CARMEN log from a built-in world.
+// rbpf-slam simulate [--world NAME] --out LOG [drift options]: a CARMEN log
+// from a built-in world.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -83,6 +84,26 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed,
                   "noise seed, 0 to 18446744073709551615 (default " + std::to_string(args->options.seed) + ")");
   cmd->add_option("--duration", args->options.duration_s, "seconds of driving")->capture_default_str();
+  SimulatorOptions& o = args->options;
+  cmd->add_option("--odom-rot-bias", o.odom_rot_bias_per_m,
+                  "systematic odometry heading drift per metre driven, -0.1 to 0.1 "
+                  "(e.g. 0.002: ~26 degrees after a big-loop lap)")
+      ->type_name("RAD_PER_M")
+      ->capture_default_str();
+  cmd->add_option("--odom-scale-error", o.odom_scale_error,
+                  "odometry reports (1 + E) times the distance driven, -0.5 to 0.5")
+      ->type_name("E")
+      ->capture_default_str();
+  cmd->add_option("--turn-loss-deg", o.turn_loss_deg,
+                  "wheel slip: the odometry loses DEG (0 to 180) of rotation in the first "
+                  "turn at --turn-loss-min-rate or faster, later turns are exact")
+      ->type_name("DEG")
+      ->capture_default_str();
+  cmd->add_option("--turn-loss-min-rate", o.turn_loss_min_rate,
+                  "true turn rate that makes a turn fast for --turn-loss-deg (the robot "
+                  "turns at most 0.6 rad/s)")
+      ->type_name("RAD_PER_S")
+      ->capture_default_str();
   cmd->callback([args] { run_simulate(*args); });
 }
 

@@ -30,6 +30,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "core/memory_counter.h"
@@ -37,12 +38,16 @@
 namespace rbpf {
 
 // 6 bytes: the mean endpoint as a fixed-point fraction of a cell, and a count.
+// Trivial on purpose: MapCell{} and a value-initialised Tile are all zeros, and
+// the scan matcher's scratch windows (copies of cells across tile borders) are
+// left uninitialised, not cleared on every beam search.
 struct MapCell {
   static constexpr double kMeanScale = 65534.0;  // [-0.5, 0.5] cell -> [-32767, 32767]
-  int16_t mean_x = 0;  // (mean endpoint - cell centre) / delta * kMeanScale
-  int16_t mean_y = 0;
-  uint16_t hits = 0;   // endpoints counted; saturates (the mean is then kept)
+  int16_t mean_x;  // (mean endpoint - cell centre) / delta * kMeanScale
+  int16_t mean_y;
+  uint16_t hits;   // endpoints counted; saturates (the mean is then kept)
 };
+static_assert(std::is_trivial_v<MapCell>);
 
 class GridMap {
  public:

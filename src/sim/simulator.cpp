@@ -14,6 +14,37 @@
 // on the closed loop the position drift peaks at ~2-5 m (seeds 1-12), a few
 // % of the 60 m lap, and ends at 0.5-3.5 m.
 //
+// Systematic errors (all off by default; none of them draws random numbers,
+// so the noise above is the same with or without them). Before the noise is
+// added, the true increment d becomes
+//   x, y  -> (1 + odom_scale_error) * (x, y)         (a wrong wheel radius)
+//   theta -> k * theta + odom_rot_bias_per_m * |d_trans|
+// The bias term is a heading drift of a fixed sign per metre driven (unequal
+// wheel diameters): on a noise-free run the odometry heading is off by
+// bias * path length, 0.002 rad/m giving 0.46 rad (26 degrees) after a
+// 229 m big-loop lap. k is 1 except in the run's first fast turn, the first
+// maximal stretch of internal steps with |true turn rate| >= turn_loss_min_rate:
+// there k = 1 - L / R, where R is that stretch's true rotation (found by a
+// noise-free pre-run of the robot, which is deterministic) and L =
+// min(turn_loss_deg in rad, R), so the odometry loses exactly L over the
+// stretch, spread in proportion to each step's rotation (wheel slip of a
+// skid-steered robot). Later fast turns are reported normally; if no step
+// turns that fast, nothing is lost. The robot turns at most 0.6 rad/s
+// (robot.cpp); at every 90-degree corner of the built-in worlds it holds that
+// rate for about 2 s, so the default 0.5 rad/s takes the first corner (in the
+// office, the turn into the south room at ~12 s; in big-loop, the ring's
+// first corner at ~132 s).
+//
+// In a closed loop a uniform scale error cancels (the odometry's loop is the
+// true one, scaled), and the scan matcher corrects heading wherever it sees a
+// wall, so neither error by itself leaves a mapped loop open. In big-loop the
+// bare stretch of the north corridor is where the matcher cannot see how far
+// the robot went: there the filter takes the odometry's distance, elsewhere
+// much less of the scale error: odom_scale_error = 0.1 with
+// odom_rot_bias_per_m = 0.002 over 520 s (a lap and ~30 m) brought the
+// 30-particle filter (map defaults, no loop closure) back to the start
+// 1.2-4.5 m off at seeds 1-10, where either option alone gave under 0.5 m.
+//
 // Randomness comes from sim/rng.h (xoshiro256**, Box-Muller), so the files
 // are identical for identical options on every run.
 #include "sim/simulator.h"
@@ -77,10 +108,67 @@ void validate(const SimulatorOptions& o) {
   require(non_negative(o.odom_rot_per_trans), "odom_rot_per_trans", "must be >= 0",
           o.odom_rot_per_trans);
   require(non_negative(o.odom_rot_noise), "odom_rot_noise", "must be >= 0", o.odom_rot_noise);
+  require(std::isfinite(o.odom_rot_bias_per_m) && std::abs(o.odom_rot_bias_per_m) <= 0.1,
+          "odom_rot_bias_per_m", "must be a number in [-0.1, 0.1] (rad per m)",
+          o.odom_rot_bias_per_m);
+  require(std::isfinite(o.odom_scale_error) && std::abs(o.odom_scale_error) <= 0.5,
+          "odom_scale_error", "must be a number in [-0.5, 0.5]", o.odom_scale_error);
+  require(non_negative(o.turn_loss_deg) && o.turn_loss_deg <= 180.0, "turn_loss_deg",
+          "must be a number in [0, 180] (degrees)", o.turn_loss_deg);
+  require(positive(o.turn_loss_min_rate), "turn_loss_min_rate",
+          "must be a positive number (rad/s)", o.turn_loss_min_rate);
 }
 
-// The true increment `d` with odometry noise (see the model at the top).
-Pose2 noisy_increment(const Pose2& d, const SimulatorOptions& o, Rng& rng) {
+// Whether a true step turns at least `min_rate` (the test of a fast turn).
+bool fast_step(const Pose2& d, double dt, double min_rate) {
+  return std::abs(d.theta) >= min_rate * dt;
+}
+
+// The run's first fast turn: internal steps [begin, end) (counted from the
+// start of the run) and their total |rotation| R. None: begin == end.
+struct FastTurn {
+  size_t begin = 0, end = 0;
+  double rotation = 0.0;
+};
+
+// Drives the robot alone (it does not depend on the noise) for up to
+// `total_steps` steps, until the first fast stretch ends.
+FastTurn find_first_fast_turn(const World& world, const SimulatorOptions& o, size_t total_steps,
+                              double dt) {
+  RouteFollower robot(world.route(), o.speed_mps);
+  FastTurn turn;
+  bool inside = false;
+  for (size_t i = 0; i < total_steps; ++i) {
+    const Pose2 before = robot.pose();
+    robot.step(dt);
+    const Pose2 d = between(before, robot.pose());
+    if (fast_step(d, dt, o.turn_loss_min_rate)) {
+      if (!inside) turn.begin = i, inside = true;
+      turn.rotation += std::abs(d.theta);
+      turn.end = i + 1;
+    } else if (inside) {
+      break;
+    }
+  }
+  return turn;
+}
+
+// The true increment with the systematic errors (see the top), before noise.
+// `turn_keep` is k: 1 outside the first fast turn.
+Pose2 biased_increment(const Pose2& d, const SimulatorOptions& o, double turn_keep) {
+  Pose2 m = d;
+  if (o.odom_scale_error != 0.0) {
+    m.x *= 1.0 + o.odom_scale_error;
+    m.y *= 1.0 + o.odom_scale_error;
+  }
+  if (turn_keep != 1.0) m.theta *= turn_keep;
+  if (o.odom_rot_bias_per_m != 0.0) m.theta += o.odom_rot_bias_per_m * std::hypot(d.x, d.y);
+  return m;
+}
+
+// The increment `m` (the true one `d` with the systematic errors) with
+// odometry noise scaled by the true motion (see the model at the top).
+Pose2 noisy_increment(const Pose2& m, const Pose2& d, const SimulatorOptions& o, Rng& rng) {
   const double trans = std::hypot(d.x, d.y), rot = std::abs(d.theta);
   const double sd_t = o.odom_trans_noise * std::sqrt(trans);
   const double var_r = o.odom_rot_per_trans * o.odom_rot_per_trans * trans +
@@ -88,7 +176,7 @@ Pose2 noisy_increment(const Pose2& d, const SimulatorOptions& o, Rng& rng) {
   const double ex = sd_t * rng.gaussian();
   const double ey = sd_t * rng.gaussian();
   const double et = std::sqrt(var_r) * rng.gaussian();
-  return {d.x + ex, d.y + ey, normalize_angle(d.theta + et)};
+  return {m.x + ex, m.y + ey, normalize_angle(m.theta + et)};
 }
 
 LaserScan make_scan(const World& world, const Pose2& truth, const Pose2& odom, double t,
@@ -169,8 +257,21 @@ SimulationSummary simulate(const SimulatorOptions& options, const std::string& l
   const int steps = std::max(1, static_cast<int>(std::lround(kInternalHz / options.scan_rate_hz)));
   const double dt = 1.0 / (options.scan_rate_hz * steps);
 
+  // The first fast turn, only looked for when it is to lose something.
+  const size_t total_steps = (scans - 1) * static_cast<size_t>(steps);
+  FastTurn slip;
+  double slip_keep = 1.0;
+  if (options.turn_loss_deg > 0.0) {
+    slip = find_first_fast_turn(world, options, total_steps, dt);
+    if (slip.end > slip.begin) {
+      const double loss = std::min(options.turn_loss_deg * kPi / 180.0, slip.rotation);
+      slip_keep = 1.0 - loss / slip.rotation;
+    }
+  }
+
   Rng odom_rng(options.seed, 1), laser_rng(options.seed, 2);
   RouteFollower robot(world.route(), options.speed_mps);
+  size_t step_index = 0;
   Pose2 odom = robot.pose();
   double path_length = 0.0;
   std::vector<TimedPose> gt;
@@ -189,7 +290,10 @@ SimulationSummary simulate(const SimulatorOptions& options, const std::string& l
       robot.step(dt);
       const Pose2 d = between(before, robot.pose());
       path_length += std::hypot(d.x, d.y);
-      odom = compose(odom, noisy_increment(d, options, odom_rng));
+      const bool slipping = step_index >= slip.begin && step_index < slip.end;
+      const Pose2 m = biased_increment(d, options, slipping ? slip_keep : 1.0);
+      odom = compose(odom, noisy_increment(m, d, options, odom_rng));
+      ++step_index;
     }
   }
   log.close();

@@ -26,6 +26,18 @@ struct SimulatorOptions {
   double odom_trans_noise = 0.03;     // m per m
   double odom_rot_per_trans = 0.02;   // rad per m
   double odom_rot_noise = 0.02;       // rad per rad
+  // Systematic odometry errors (see simulator.cpp); all 0: none. They change
+  // only the odometry, never the truth, the ranges or the random numbers.
+  double odom_rot_bias_per_m = 0.0;   // rad of heading drift per metre driven, in [-0.1, 0.1]
+  double odom_scale_error = 0.0;      // reports (1 + e) x the true distance, e in [-0.5, 0.5]
+  // Wheel slip in the run's first fast turn: the first stretch of internal
+  // steps whose true turn rate is >= turn_loss_min_rate (rad/s) under-reports
+  // its rotation so that the odometry loses turn_loss_deg (in [0, 180]) over
+  // it, at most the stretch's own rotation. Later turns are exact. If no step
+  // of the run turns that fast (the robot turns at most 0.6 rad/s, reached at
+  // the 90-degree corners of every built-in world), nothing is lost.
+  double turn_loss_deg = 0.0;
+  double turn_loss_min_rate = 0.5;    // rad/s, > 0
 };
 
 struct SimulationSummary {

@@ -73,6 +73,46 @@ class PlanBuilder {
   // Square pillar of side 0.4 m centred on (x, y), e.g. where walls meet.
   void column(double x, double y) { box(x - 0.2, y - 0.2, x + 0.2, y + 0.2); }
 
+  // Open polyline through the points (>= 2), e.g. slanted or stepped walls.
+  void polyline(std::initializer_list<Point2> points) {
+    const Point2* prev = nullptr;
+    for (const Point2& q : points) {
+      if (prev) segment(prev->x, prev->y, q.x, q.y);
+      prev = &q;
+    }
+  }
+
+  // An interruption of a wall centred at `at`, `width` wide: a doorway
+  // recess `depth` deep (signed: towards +y for an hwall_notched, +x for a
+  // vwall_notched), or a plain opening (a door into a room) if depth is 0.
+  struct Notch {
+    double at, width, depth;
+  };
+
+  // Horizontal wall at y from x0 to x1 with notches at ascending x.
+  void hwall_notched(double y, double x0, double x1, std::initializer_list<Notch> notches) {
+    double from = x0;
+    for (const Notch& n : notches) {
+      const double l = n.at - n.width / 2, r = n.at + n.width / 2;
+      segment(from, y, l, y);
+      if (n.depth != 0.0) polyline({{l, y}, {l, y + n.depth}, {r, y + n.depth}, {r, y}});
+      from = r;
+    }
+    segment(from, y, x1, y);
+  }
+
+  // Vertical wall at x from y0 to y1 with notches at ascending y.
+  void vwall_notched(double x, double y0, double y1, std::initializer_list<Notch> notches) {
+    double from = y0;
+    for (const Notch& n : notches) {
+      const double l = n.at - n.width / 2, r = n.at + n.width / 2;
+      segment(x, from, x, l);
+      if (n.depth != 0.0) polyline({{x, l}, {x + n.depth, l}, {x + n.depth, r}, {x, r}});
+      from = r;
+    }
+    segment(x, from, x, y1);
+  }
+
   std::vector<Segment> take() { return std::move(walls_); }
 
  private:
@@ -210,13 +250,144 @@ World make_corridor_loop() {
   return World("corridor-loop", p.take(), std::move(route));
 }
 
+// "big-loop": a ring of 2-3 m wide corridors around a solid 70 m x 40 m
+// block ([10, 80] x [10, 50]); the route is the ring's centre line, 1.1 m
+// off the block (a 72.2 m x 42.2 m rectangle, 228.8 m a lap), driven
+// counter-clockwise from a start hall on the south side, long enough for
+// the filter to drift metres before it comes back. Along the corridors the
+// outer wall steps in and out (widths 2.0-3.0 m), and doorway recesses in
+// both walls, pillars on the block and doors into side rooms on the outer
+// side follow at irregular, non-periodic spacing, so a scan matcher can place
+// itself along the corridor. One exception: the middle 39 m of the north
+// corridor (x 24..63) is bare on both sides, where nothing but odometry tells
+// how far the robot went; with perfect walls everywhere else the filter
+// hardly drifts, and since a uniform odometry scale error cancels around a
+// closed loop, it is this stretch that leaves the loop open (see the model
+// in simulator.cpp). The start hall (x 12..27, y -0.4..10) has slanted
+// walls, a bay, a deep niche in the block and some furniture: nothing else
+// looks like it. No ray from the route escapes the building;
+// rays along the corridors run beyond a 30 m laser's range.
+World make_big_loop() {
+  using N = PlanBuilder::Notch;
+  PlanBuilder p(1.0);  // 1 m doors
+  // South corridor, outer (south) side, west to east: outer wall y = 10 - width.
+  p.hwall(7.8, 7.8, 12.0);
+  p.polyline({{12.0, 7.8}, {12.0, 3.2}, {14.2, 1.0}, {20.5, 1.0}, {20.5, -0.4},   // start hall
+              {23.0, -0.4}, {23.0, 1.0}, {27.0, 1.0}, {27.0, 4.6}, {25.4, 7.6}});
+  p.hwall_notched(7.6, 25.4, 33.0, {N{29.8, 0.9, -0.4}});
+  p.segment(33.0, 7.6, 33.0, 8.0);
+  p.hwall_notched(8.0, 33.0, 41.5, {N{37.0, 1.0, 0.0}});  // door of a side room
+  p.segment(41.5, 8.0, 41.5, 7.4);
+  p.hwall(7.4, 41.5, 47.0);
+  p.segment(47.0, 7.4, 47.0, 7.8);
+  p.hwall_notched(7.8, 47.0, 60.0, {N{50.3, 1.2, -0.5}, N{57.6, 0.9, -0.4}});
+  p.segment(60.0, 7.8, 60.0, 7.0);
+  p.hwall(7.0, 60.0, 64.5);
+  p.segment(64.5, 7.0, 64.5, 7.8);
+  p.hwall_notched(7.8, 64.5, 82.2, {N{70.0, 1.0, 0.0}, N{77.2, 1.4, -0.5}});
+  // East corridor, outer (east) side, south to north: x = 80 + width.
+  p.vwall_notched(82.2, 7.8, 16.0, {N{12.4, 1.0, 0.4}});
+  p.segment(82.2, 16.0, 82.5, 16.0);
+  p.vwall_notched(82.5, 16.0, 22.5, {N{19.2, 1.0, 0.0}});
+  p.segment(82.5, 22.5, 82.0, 22.5);
+  p.vwall(82.0, 22.5, 31.0);
+  p.segment(82.0, 31.0, 83.0, 31.0);
+  p.vwall_notched(83.0, 31.0, 38.0, {N{35.6, 1.6, 0.6}});
+  p.segment(83.0, 38.0, 82.2, 38.0);
+  p.vwall_notched(82.2, 38.0, 52.2, {N{42.0, 1.4, 0.5}, N{47.5, 1.0, 0.0}});
+  // North corridor, outer (north) side, west to east: y = 50 + width. Its
+  // middle (x 24..63) is bare on both sides: see the comment above.
+  p.hwall_notched(52.2, 7.8, 24.0, {N{14.0, 1.0, 0.0}, N{20.5, 1.5, 0.6}});
+  p.segment(24.0, 52.2, 24.0, 52.0);
+  p.hwall(52.0, 24.0, 63.0);
+  p.segment(63.0, 52.0, 63.0, 52.6);
+  p.hwall_notched(52.6, 63.0, 71.0, {N{67.0, 1.0, 0.0}});
+  p.segment(71.0, 52.6, 71.0, 52.2);
+  p.hwall_notched(52.2, 71.0, 82.2, {N{76.0, 1.2, 0.4}});
+  // West corridor, outer (west) side, south to north: x = 10 - width.
+  p.vwall(7.8, 7.8, 15.5);
+  p.segment(7.8, 15.5, 7.0, 15.5);
+  p.vwall(7.0, 15.5, 21.0);
+  p.segment(7.0, 21.0, 7.8, 21.0);
+  p.vwall_notched(7.8, 21.0, 27.0, {N{24.0, 1.2, -0.5}});
+  p.segment(7.8, 27.0, 8.0, 27.0);
+  p.vwall(8.0, 27.0, 37.0);
+  p.segment(8.0, 37.0, 7.5, 37.0);
+  p.vwall_notched(7.5, 37.0, 44.0, {N{40.0, 1.0, 0.0}});
+  p.segment(7.5, 44.0, 7.8, 44.0);
+  p.vwall(7.8, 44.0, 52.2);
+  // The block, with doorway recesses (the south wall's first two are the
+  // start hall's niches) and pillars on its walls.
+  p.hwall_notched(10.0, 10.0, 80.0, {N{17.8, 3.0, 1.6}, N{23.6, 1.2, 0.5}, N{35.2, 1.2, 0.4},
+                                     N{44.8, 1.5, 0.8}, N{58.5, 1.0, 0.4}, N{73.3, 2.0, 1.2}});
+  p.vwall_notched(80.0, 10.0, 50.0, {N{13.7, 1.0, -0.5}, N{27.2, 1.6, -1.0}, N{40.6, 1.2, -0.4}});
+  p.hwall_notched(50.0, 10.0, 80.0, {N{76.5, 1.2, -0.4}});
+  p.vwall_notched(10.0, 10.0, 50.0, {N{18.7, 1.0, 0.4}, N{31.5, 1.6, 0.9}, N{46.2, 1.2, 0.5}});
+  for (auto [x, y] : std::initializer_list<std::pair<double, double>>{
+           {52.0, 10.0}, {66.5, 10.0}, {78.2, 10.0}, {80.0, 20.5}, {80.0, 35.5}, {80.0, 46.0},
+           {68.0, 50.0}, {17.0, 50.0}, {10.0, 41.0}, {10.0, 25.0},
+           {10.0, 13.0}})
+    p.column(x, y);
+  // Start hall furniture: a reception desk, a pillar, a planter, a slanted bench.
+  p.box(15.4, 4.2, 18.0, 4.9);
+  p.column(21.6, 5.4);
+  p.box(13.0, 5.6, 13.6, 6.2);
+  p.segment(23.4, 2.4, 25.6, 3.4);
+  p.box(24.0, 5.8, 24.8, 6.6);
+  // Corridor furniture (>= 0.75 m clear of the route): a bench in the south
+  // corridor's wide stretch, a free-standing pillar in the east one's.
+  p.box(61.0, 7.0, 62.6, 7.4);
+  p.column(82.6, 33.2);
+  // Side rooms behind the doors, each with some furniture.
+  p.vwall(34.5, 3.5, 8.0);  // south, door at x 37
+  p.vwall(40.0, 3.5, 8.0);
+  p.hwall(3.5, 34.5, 40.0);
+  p.box(35.2, 4.0, 37.6, 4.8);
+  p.box(38.8, 6.0, 39.6, 7.6);
+  p.vwall(66.0, 2.5, 7.8);  // south, door at x 70
+  p.vwall(74.5, 2.5, 7.8);
+  p.hwall(2.5, 66.0, 74.5);
+  p.box(67.0, 3.2, 69.0, 4.2);
+  p.box(72.0, 5.5, 73.8, 6.3);
+  p.column(71.0, 3.5);
+  p.hwall(16.0, 82.5, 88.0);  // east, door at y 19.2
+  p.hwall(22.5, 82.5, 88.0);
+  p.vwall(88.0, 16.0, 22.5);
+  p.box(85.0, 17.0, 87.4, 18.0);
+  p.box(86.8, 20.5, 87.6, 22.0);
+  p.hwall(44.5, 82.2, 87.0);  // east, door at y 47.5
+  p.hwall(51.5, 82.2, 87.0);
+  p.vwall(87.0, 44.5, 51.5);
+  p.box(84.5, 48.5, 86.5, 49.3);
+  p.vwall(63.0, 52.6, 58.0);  // north, door at x 67
+  p.vwall(71.0, 52.6, 58.0);
+  p.hwall(58.0, 63.0, 71.0);
+  p.box(64.0, 56.0, 66.5, 57.2);
+  p.box(69.2, 53.4, 70.4, 54.2);
+  p.vwall(10.5, 52.2, 56.5);  // north, door at x 14
+  p.vwall(17.5, 52.2, 56.5);
+  p.hwall(56.5, 10.5, 17.5);
+  p.box(11.2, 55.0, 13.0, 56.0);
+  p.box(15.8, 53.2, 16.8, 54.6);
+  p.hwall(37.0, 2.0, 7.5);  // west, door at y 40
+  p.hwall(44.0, 2.0, 7.5);
+  p.vwall(2.0, 37.0, 44.0);
+  p.box(2.6, 38.0, 3.6, 40.5);
+  p.box(5.0, 42.6, 6.8, 43.4);
+
+  std::vector<Point2> route = {{15.0, 8.9},  // start in the hall, heading east
+                               {81.1, 8.9}, {81.1, 51.1}, {8.9, 51.1}, {8.9, 8.9}};
+  return World("big-loop", p.take(), std::move(route));
+}
+
 }  // namespace
 
-std::vector<std::string> world_names() { return {"office", "corridor-loop"}; }
+std::vector<std::string> world_names() { return {"office", "corridor-loop", "big-loop"}; }
 
 World make_world(const std::string& name) {
   if (name == "office") return make_office();
   if (name == "corridor-loop") return make_corridor_loop();
+  if (name == "big-loop") return make_big_loop();
   std::string known;
   for (const std::string& n : world_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("world: unknown world '" + name + "' (known: " + known + ")");

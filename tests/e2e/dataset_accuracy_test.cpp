@@ -1,5 +1,7 @@
-// Accuracy on the benchmark logs with GMapping's default parameters and N = 30
-// (the acceptance bounds of the RBPF core). Skipped when the logs are absent.
+// Accuracy on the benchmark logs at N = 30, seed 0: the defaults (loop closure
+// on) against the loop-closure issue's bounds, and --preset gmapping against
+// GMapping's own figures (parity). Skipped when the logs are absent. The
+// spread over seeds is tools/results.py's (docs/RESULTS.md), not CI's.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -12,6 +14,7 @@ namespace {
 
 struct DatasetCase {
   const char* name;
+  const char* preset;  // "" : the defaults
   double max_trans_m;  // bound on the mean translational error
 };
 
@@ -24,24 +27,30 @@ TEST_P(DatasetAccuracy, MeanTranslationalErrorWithinBound) {
   if (log.empty() || relations.empty())
     GTEST_SKIP() << c.name << " not found in $RBPF_DATASETS or ../shared/datasets";
 
-  SlamConfig config;  // defaults: N = 30, seed 0, all cores
+  SlamConfig config;  // N = 30, seed 0, all cores
+  if (*c.preset) apply_preset(c.preset, config);
   const test::PipelineResult r = test::map_and_evaluate(log, relations, config);
-  std::printf("%s: %.4f +- %.4f m, %.3f +- %.3f deg over %zu relations, %zu updates\n", c.name,
+  std::printf("%s%s%s: %.4f +- %.4f m, %.3f +- %.3f deg over %zu relations, %zu updates, %zu closures\n", c.name,
+              *c.preset ? " --preset " : "", c.preset,
               r.eval.trans_m.mean, r.eval.trans_m.stddev, r.eval.rot_deg.mean,
-              r.eval.rot_deg.stddev, r.eval.matched, r.stats.updates);
+              r.eval.rot_deg.stddev, r.eval.matched, r.stats.updates, r.loops.accepted);
   EXPECT_EQ(r.eval.matched, r.eval.relations);
   EXPECT_LE(r.eval.trans_m.mean, c.max_trans_m);
 }
 
 INSTANTIATE_TEST_SUITE_P(Benchmarks, DatasetAccuracy,
-                         // Intel and ACES: the RBPF core's acceptance bounds. MIT
-                         // Killian: upstream GMapping's 1.32 m, a regression bound; the
-                         // core's target of 0.50 m is not met yet (0.87 m at N = 30,
-                         // docs/RESULTS.md): the long loops do not close.
-                         ::testing::Values(DatasetCase{"intel", 0.040}, DatasetCase{"aces", 0.050},
-                                           DatasetCase{"mit-killian", 1.32}),
+                         // Defaults: seed 0 of the bounds on the mean over seeds
+                         // (MIT <= 0.10 m; Intel, ACES: the GMapping-parity bounds).
+                         // --preset gmapping: the RBPF core's acceptance bounds and, on
+                         // MIT, upstream GMapping's 1.32 m (its loops stay open).
+                         ::testing::Values(DatasetCase{"intel", "", 0.040}, DatasetCase{"aces", "", 0.050},
+                                           DatasetCase{"mit-killian", "", 0.10},
+                                           DatasetCase{"intel", "gmapping", 0.040},
+                                           DatasetCase{"aces", "gmapping", 0.050},
+                                           DatasetCase{"mit-killian", "gmapping", 1.32}),
                          [](const auto& info) {
-                           std::string n = info.param.name;
+                           std::string n = std::string(info.param.name) +
+                                           (*info.param.preset ? std::string("_") + info.param.preset : "");
                            for (char& ch : n)
                              if (ch == '-') ch = '_';
                            return n;

@@ -1,10 +1,10 @@
-// Runs a CARMEN log through the filter the way `rbpf-slam map` does and scores
+// Runs a CARMEN log through the pipeline (filter + loop closure) the way `rbpf-slam map` does and scores
 // the trajectory against a relations file: the shared body of the e2e tests.
 #pragma once
 
 #include <string>
 
-#include "core/particle_filter.h"
+#include "core/slam_pipeline.h"
 #include "io/carmen_reader.h"
 #include "io/evaluator.h"
 
@@ -13,18 +13,23 @@ namespace rbpf::test {
 struct PipelineResult {
   EvaluationResult eval;
   FilterStats stats;
+  LoopStats loops;
   MapImage map;
+  std::vector<TimedPose> trajectory;
 };
 
 inline PipelineResult map_and_evaluate(const std::string& log, const std::string& relations,
                                        const SlamConfig& config) {
   CarmenReader reader(log);
-  ParticleFilter filter(config);
+  SlamPipeline pipeline(config);
   LaserScan scan;
-  while (reader.next_scan(scan)) filter.process(scan);
+  while (reader.next_scan(scan)) pipeline.process(scan);
+  const ParticleFilter& filter = pipeline.filter();
   PipelineResult r;
-  r.eval = evaluate_relations(filter.best_trajectory(), read_relations(relations));
+  r.trajectory = filter.best_trajectory();
+  r.eval = evaluate_relations(r.trajectory, read_relations(relations));
   r.stats = filter.stats();
+  r.loops = pipeline.loop_closer().stats();
   r.map = filter.best_map();
   return r;
 }

@@ -58,8 +58,9 @@ TEST(WorldTest, RayFromInsideBoxHitsEverySide) {
 
 TEST(WorldTest, NamesAndUnknownWorld) {
   const std::vector<std::string> names = world_names();
-  ASSERT_GE(names.size(), 2u);
+  ASSERT_GE(names.size(), 3u);
   EXPECT_EQ(names.front(), "office");
+  EXPECT_NE(std::find(names.begin(), names.end(), "big-loop"), names.end());
   for (const std::string& n : names) EXPECT_EQ(make_world(n).name(), n);
   try {
     make_world("mars");
@@ -98,23 +99,103 @@ std::vector<Point2> route_samples(const World& w) {
   return out;
 }
 
-// Closed: every ray from anywhere on the route hits a wall within 30 m.
+// The diagonal of the bounding box of a world's walls: no ray from inside a
+// closed world goes further than that.
+double wall_extent(const World& w) {
+  double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
+  for (const Segment& s : w.walls())
+    for (const Point2& p : {s.a, s.b}) {
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
+      x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    }
+  return std::hypot(x1 - x0, y1 - y0);
+}
+
+// Closed: every ray from anywhere on the route hits a wall, within 30 m in
+// the small worlds (the laser sees a wall in every direction), within the
+// world's extent in big-loop (its corridors are longer than the laser's range).
 // Clear: the route keeps at least 0.5 m from every wall (ray-sampled).
 TEST(WorldTest, WorldsAreClosedAndRoutesAreClear) {
   for (const std::string& name : world_names()) {
     const World w = make_world(name);
+    const double range = name == "big-loop" ? wall_extent(w) : 30.0;
     for (const Point2& p : route_samples(w)) {
-      double nearest = kInf;
+      double nearest = kInf, within_30 = 0;
       for (int i = 0; i < 720; ++i) {
-        const double d = w.cast_ray(p, i * kPi / 360, 30.0);
+        const double d = w.cast_ray(p, i * kPi / 360, range);
         ASSERT_TRUE(std::isfinite(d)) << name << ": ray " << i << " from (" << p.x << ", "
                                       << p.y << ") escapes";
         nearest = std::min(nearest, d);
+        if (d <= 30.0) ++within_30;
       }
       EXPECT_GE(nearest, 0.5) << name << ": route point (" << p.x << ", " << p.y
                               << ") is close to a wall";
+      EXPECT_GT(within_30, 0) << name << ": nothing within 30 m of (" << p.x << ", " << p.y << ")";
     }
   }
+}
+
+// Whether the closed segments ab and cd intersect (touching counts).
+bool segments_cross(Point2 a, Point2 b, Point2 c, Point2 d) {
+  const auto orient = [](Point2 p, Point2 q, Point2 r) {
+    const double v = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+    return (v > 0) - (v < 0);
+  };
+  const auto on = [](Point2 p, Point2 q, Point2 r) {  // r on segment pq, given collinear
+    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
+           r.y <= std::max(p.y, q.y);
+  };
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 != o2 && o3 != o4) return true;
+  return (o1 == 0 && on(a, b, c)) || (o2 == 0 && on(a, b, d)) || (o3 == 0 && on(c, d, a)) ||
+         (o4 == 0 && on(c, d, b));
+}
+
+TEST(WorldTest, SegmentsCrossHelper) {
+  EXPECT_TRUE(segments_cross({0, 0}, {2, 2}, {0, 2}, {2, 0}));
+  EXPECT_TRUE(segments_cross({0, 0}, {2, 0}, {1, 0}, {1, 5}));  // T junction
+  EXPECT_FALSE(segments_cross({0, 0}, {2, 0}, {0, 1}, {2, 1}));
+  EXPECT_FALSE(segments_cross({0, 0}, {1, 1}, {2, 2}, {3, 0}));
+}
+
+// No leg of any route passes through a wall (the ray sampling above could
+// step over a thin wall between two samples).
+TEST(WorldTest, NoRouteSegmentCrossesAWall) {
+  for (const std::string& name : world_names()) {
+    const World w = make_world(name);
+    const auto& r = w.route();
+    for (size_t i = 0; i < r.size(); ++i)
+      for (const Segment& s : w.walls())
+        EXPECT_FALSE(segments_cross(r[i], r[(i + 1) % r.size()], s.a, s.b))
+            << name << ": route leg " << i << " crosses the wall (" << s.a.x << ", " << s.a.y
+            << ")-(" << s.b.x << ", " << s.b.y << ")";
+  }
+}
+
+double lap_length(const World& w) {
+  double len = 0.0;
+  const auto& r = w.route();
+  for (size_t i = 0; i < r.size(); ++i) {
+    const Point2 a = r[i], b = r[(i + 1) % r.size()];
+    len += std::hypot(b.x - a.x, b.y - a.y);
+  }
+  return len;
+}
+
+// big-loop: a ring around a ~70 m x 40 m block; one lap is 200-240 m, the
+// route is a closed loop that starts in the hall, heading east.
+TEST(WorldTest, BigLoopIsALongRingStartingInTheHall) {
+  const World w = make_world("big-loop");
+  EXPECT_EQ(w.name(), "big-loop");
+  EXPECT_GE(lap_length(w), 200.0);
+  EXPECT_LE(lap_length(w), 240.0);
+  const Point2 s = w.route()[0], next = w.route()[1];
+  EXPECT_GT(next.x - s.x, 50.0);   // the first leg is the south corridor, eastwards
+  EXPECT_NEAR(next.y, s.y, 1e-12);
+  // In the hall the laser sees far to the south: more than 5 m of open floor,
+  // unlike anywhere in the corridors (<= 3 m wide).
+  EXPECT_GT(w.cast_ray(s, -kPi / 2, 30.0), 5.0);
+  for (double x : {30.0, 45.0, 60.0, 75.0}) EXPECT_LT(w.cast_ray({x, s.y}, -kPi / 2, 30.0), 3.0);
 }
 
 }  // namespace
