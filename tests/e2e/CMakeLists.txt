@@ -2,6 +2,8 @@
 # logs (skipped when absent), and the command line itself.
 rbpf_add_test(sim_mapping_test SOURCES sim_mapping_test.cpp LIBS rbpf_core rbpf_io rbpf_sim ZLIB::ZLIB
               LABELS e2e)
+rbpf_add_test(loop_closure_test SOURCES loop_closure_test.cpp LIBS rbpf_core rbpf_io rbpf_sim ZLIB::ZLIB
+              LABELS e2e)
 rbpf_add_test(dataset_accuracy_test SOURCES dataset_accuracy_test.cpp LIBS rbpf_core rbpf_io ZLIB::ZLIB
               LABELS dataset)
 

@@ -1,0 +1,69 @@
+// The loop-closing back-end end to end, on the simulator's big-loop world: a
+// 229 m ring of corridors with a bare 39 m stretch, driven once around and
+// ~30 m on with odometry that over-reports distance by 10% and drifts
+// 0.002 rad per metre. The particle filter alone comes back to the start hall
+// metres off and draws it twice; with the back-end the loop closes.
+#include <gtest/gtest.h>
+
+#include "../io/io_test_util.h"
+#include "mapping_pipeline.h"
+#include "sim/simulator.h"
+
+namespace rbpf {
+namespace {
+
+struct BigLoop {
+  test::TempDir dir;
+  BigLoop() {
+    SimulatorOptions sim;
+    sim.world = "big-loop";
+    sim.seed = 1;
+    sim.duration_s = 520.0;  // back at the start at ~460 s
+    sim.odom_scale_error = 0.1;
+    sim.odom_rot_bias_per_m = 0.002;
+    simulate(sim, log(), dir.file("L.gt.txt"), relations());
+  }
+  std::string log() const { return dir.file("L.clf"); }
+  std::string relations() const { return dir.file("L.relations"); }
+};
+
+SlamConfig config(bool loop_closure, int threads) {
+  SlamConfig c;
+  c.particles = 10;  // the filter alone drifts the same with 10 or 30; 3x faster under qemu
+  c.threads = threads;
+  c.loop_closure = loop_closure;
+  return c;
+}
+
+TEST(LoopClosure, TheBigLoopClosesOnlyWithTheBackEnd) {
+  const BigLoop world;
+  const test::PipelineResult off = test::map_and_evaluate(world.log(), world.relations(), config(false, 0));
+  const test::PipelineResult on = test::map_and_evaluate(world.log(), world.relations(), config(true, 0));
+  std::printf("big-loop: filter alone %.4f m, with the back-end %.4f m (%zu closures accepted, %zu corrections)\n",
+              off.eval.trans_m.mean, on.eval.trans_m.mean, on.loops.accepted, on.stats.rebases);
+  EXPECT_EQ(0u, off.loops.searches);
+  EXPECT_GT(off.eval.trans_m.mean, 0.12);  // measured 0.22: the hall drawn twice, ~2.6 m apart
+  EXPECT_LT(on.eval.trans_m.mean, 0.08);   // measured 0.044
+  EXPECT_GE(on.loops.accepted, 1u);
+  EXPECT_GE(on.stats.rebases, 1u);
+  EXPECT_EQ(on.eval.matched, on.eval.relations);
+}
+
+TEST(LoopClosure, TheBackEndGivesTheSameResultForAnyThreadCount) {
+  const BigLoop world;
+  const test::PipelineResult one = test::map_and_evaluate(world.log(), world.relations(), config(true, 1));
+  const test::PipelineResult three = test::map_and_evaluate(world.log(), world.relations(), config(true, 3));
+  ASSERT_GE(one.stats.rebases, 1u);  // the back-end did change the path
+  ASSERT_EQ(one.trajectory.size(), three.trajectory.size());
+  for (size_t i = 0; i < one.trajectory.size(); ++i) {
+    ASSERT_EQ(one.trajectory[i].pose.x, three.trajectory[i].pose.x) << "scan " << i;
+    ASSERT_EQ(one.trajectory[i].pose.y, three.trajectory[i].pose.y) << "scan " << i;
+    ASSERT_EQ(one.trajectory[i].pose.theta, three.trajectory[i].pose.theta) << "scan " << i;
+  }
+  EXPECT_EQ(one.loops.accepted, three.loops.accepted);
+  EXPECT_EQ(one.loops.searches, three.loops.searches);
+  EXPECT_EQ(one.map.cells, three.map.cells);
+}
+
+}  // namespace
+}  // namespace rbpf
