@@ -1,17 +1,24 @@
 #!/usr/bin/env python3
-"""Runs rbpf-slam on the benchmark logs and writes docs/RESULTS.md.
+"""Runs rbpf-slam on the benchmark logs over seeds and writes docs/RESULTS.md.
 
-For each dataset: `rbpf-slam map` with the given particles/seed/threads, then
-`rbpf-slam eval --json`; the table is made from summary.json and the eval
-JSON, never typed by hand. Then the runs of EXTRA (settings beyond the
-defaults, each with the issue's bound) unless --no-extra. Usage:
-    tools/results.py [--datasets DIR] [--particles 30] [--seed 0] [--threads 0]
-                     [--out docs/RESULTS.md] [--work out/results] [--no-extra] [NAME ...]
+For each log and each setting (the defaults, with loop closure; and
+`--preset gmapping`, GMapping's parameters without it), `rbpf-slam map` at
+every seed, then `rbpf-slam eval --json`; the tables (mean, median and worst
+over seeds, then every run) are made from summary.json and the eval JSON,
+never typed by hand. One seed hides the spread: MIT Killian runs seeds 0-9,
+the others 0-4. The maps of MIT at seed 0 in both settings are copied next to
+the page. The runs of EXTRA (settings beyond these, each with its issue's
+bound) are made with --extra. Usage:
+    tools/results.py [--datasets DIR] [--particles 30] [--threads 0] [--seeds 0-4]
+                     [--mit-seeds 0-9] [--out docs/RESULTS.md] [--work out/results]
+                     [--extra] [NAME ...]
 """
 import argparse
 import datetime
 import json
 import os
+import shutil
+import statistics
 import subprocess
 import sys
 
@@ -19,30 +26,32 @@ from benchmark import cpu_model  # one way to name the machine, shared with the 
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_DATASETS = ["intel", "aces", "mit-killian"]
-# Acceptance bounds on the mean translational error (N = 30, default parameters)
-# and upstream GMapping's figures on the same logs, from the issue tracker.
-BOUNDS = {"intel": 0.040, "aces": 0.050, "mit-killian": 0.50}
-GMAPPING = {"intel": "0.0397 ± 0.0344 m, 1.90 ± 1.67°", "aces": "0.0506 ± 0.0492 m, 1.06°",
-            "mit-killian": "1.32 ± 3.48 m"}
+SETTINGS = [("defaults", []), ("--preset gmapping", ["--preset", "gmapping"])]
+# Bounds on the mean translational error over seeds (and on the worst seed,
+# where the issue gives one): the defaults' from the loop-closure issue, the
+# preset's are the RBPF core's (GMapping parity; MIT: upstream GMapping's own).
+BOUNDS = {
+    ("intel", "defaults"): (0.027, None), ("aces", "defaults"): (0.045, None),
+    ("mit-killian", "defaults"): (0.10, 0.20),
+    ("intel", "--preset gmapping"): (0.040, None), ("aces", "--preset gmapping"): (0.050, None),
+    ("mit-killian", "--preset gmapping"): (1.32, None),
+}
+GMAPPING = {"intel": "0.0397 ± 0.0344 m", "aces": "0.0506 ± 0.0492 m", "mit-killian": "1.32 ± 3.48 m"}
+CARTOGRAPHER = {"intel": "0.0229", "aces": "0.0375", "mit-killian": "0.0395"}
 
-
-# Updates every 0.5 m with every other beam (docs/LOOP-CLOSURE.md, section 5):
-# MIT's loops close on most seeds at N = 30; ACES pays for it.
-HALF_INTERVAL = ("N = 30, linear_update_m = 0.5, lskip = 1",
-                 ["--particles", "30", "--set", "linear_update_m=0.5", "--set", "lskip=1"])
-
-# Runs beyond the defaults: (dataset, what, extra `map` options, bound on the mean error).
-# An option list with its own --seed runs with it (N = 300 is a lottery of
-# seeds: docs/LOOP-CLOSURE.md, section 4; two seeds show its spread).
-N300 = ["--particles", "300", "--memory-budget", "1GiB", "--set", "match_from_odometry=true"]
-EXTRA = [
-    ("mit-killian", "N = 300 in 1 GiB, match_from_odometry", N300, 0.122),
-    ("mit-killian", "N = 300 in 1 GiB, match_from_odometry", N300 + ["--seed", "1"], 0.122),
-] + [(name, *HALF_INTERVAL, BOUNDS[name]) for name in ("mit-killian", "aces")]  # issue #2's bounds
+# Runs beyond the settings above: (dataset, what, `map` options, bound).
+N300 = ["--preset", "gmapping", "--particles", "300", "--memory-budget", "1GiB",
+        "--set", "match_from_odometry=true"]
+EXTRA = [("mit-killian", "gmapping preset, N = 300 in 1 GiB, match_from_odometry", N300, 0.122)]
 
 
 def sh(cmd):
     return subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+
+
+def seed_range(text):
+    lo, _, hi = text.partition("-")
+    return list(range(int(lo), int(hi or lo) + 1))
 
 
 def main():
@@ -52,99 +61,134 @@ def main():
                                                          os.path.join(ROOT, "..", "shared", "datasets")))
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "src", "app", "rbpf-slam"))
     ap.add_argument("--particles", type=int, default=30)
-    ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--seeds", type=seed_range, default=seed_range("0-4"), help="e.g. 0-4")
+    ap.add_argument("--mit-seeds", type=seed_range, default=seed_range("0-9"), help="e.g. 0-9")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "RESULTS.md"))
     ap.add_argument("--work", default=os.path.join(ROOT, "out", "results"))
-    ap.add_argument("--no-extra", action="store_true", help="skip the runs beyond the defaults")
+    ap.add_argument("--extra", action="store_true", help="also the runs beyond the two settings")
     a = ap.parse_args()
 
     commit = sh(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"]).strip()
     dirty = sh(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"]).strip()
 
-    def run(name, tag, options):
-        """map + eval of one log; None when the log is not there."""
+    def run(name, tag, options, seed):
+        """map + eval of one log at one seed; None when the log is not there."""
         log = os.path.join(a.datasets, name + ".clf.gz")
         rel = os.path.join(a.datasets, name + ".relations")
         if not (os.path.exists(log) and os.path.exists(rel)):
-            print(f"skipping {name}: not found in {a.datasets}", file=sys.stderr)
             return None
         out = os.path.join(a.work, tag)
-        print(f"mapping {name} {' '.join(options)} ...", file=sys.stderr)
-        seed = [] if "--seed" in options else ["--seed", str(a.seed)]
-        sh([a.bin, "map", log, "--out", out, "--threads", str(a.threads), "--quiet"] + seed + options)
+        print(f"mapping {name} {' '.join(options)} seed {seed} ...", file=sys.stderr)
+        sh([a.bin, "map", log, "--out", out, "--threads", str(a.threads), "--quiet",
+            "--particles", str(a.particles), "--seed", str(seed)] + options)
         sh([a.bin, "eval", "--relations", rel, os.path.join(out, "trajectory.txt"),
             "--json", os.path.join(out, "eval.json")])
         with open(os.path.join(out, "summary.json")) as f:
             summary = json.load(f)
         with open(os.path.join(out, "eval.json")) as f:
             ev = json.load(f)
-        return summary, ev
+        return {"seed": seed, "summary": summary, "eval": ev, "out": out}
 
-    rows = []
+    groups = []  # (name, setting, [runs])
     for name in a.names:
-        r = run(name, name, ["--particles", str(a.particles)])
-        if r:
-            rows.append((name, *r))
+        if not os.path.exists(os.path.join(a.datasets, name + ".clf.gz")):
+            print(f"skipping {name}: not found in {a.datasets}", file=sys.stderr)
+            continue
+        seeds = a.mit_seeds if name == "mit-killian" else a.seeds
+        for setting, options in SETTINGS:
+            tag = "defaults" if not options else "gmapping"
+            runs = [run(name, f"{name}-{tag}-seed{s}", options, s) for s in seeds]
+            groups.append((name, setting, [r for r in runs if r]))
     extra = []
-    for i, (name, what, options, bound) in enumerate([] if a.no_extra else EXTRA):
+    for i, (name, what, options, bound) in enumerate(EXTRA if a.extra else []):
         if name in a.names:
-            r = run(name, f"{name}-extra{i}", options)
+            r = run(name, f"{name}-extra{i}", options, 0)
             if r:
-                extra.append((name, what, bound, *r))
+                extra.append((name, what, bound, r))
 
-    def row(s, ev, bound):
-        f = s["filter"]
-        ok = "" if bound is None else (f"≤ {bound:.3f} " + ("✓" if ev["trans_m"]["mean"] <= bound else "✗"))
-        return (f"| {ev['matched']}/{ev['relations']} "
-                f"| {ev['trans_m']['mean']:.4f} ± {ev['trans_m']['std']:.4f} "
-                f"| {ev['rot_deg']['mean']:.3f} ± {ev['rot_deg']['std']:.3f} | {ok} "
-                f"| {f['particles_final']} | {f['seed']} | {f['threads']} | {f['updates']} "
-                f"| {s['time_s']['total']:.1f} | {s['update_ms']['mean']:.2f} "
-                f"| {s['memory']['peak_rss_bytes'] / 1e6:.0f} |")
+    def verdict(value, bound):
+        return "" if bound is None else f"≤ {bound:.3f} " + ("✓" if value <= bound else "✗")
+
+    def loops(s):
+        lc = s.get("loop_closure", {})
+        return lc.get("accepted", 0), lc.get("corrections", 0), lc.get("time_s", {})
 
     lines = [
         "# Accuracy and time on the benchmark logs",
         "",
         f"Made by `tools/results.py` on {datetime.date.today().isoformat()}, commit `{commit}`"
         + (" (with uncommitted changes)" if dirty else "") + f", on {cpu_model()}, "
-        f"{os.cpu_count()} logical CPUs. Default parameters (GMapping's ROS defaults), "
-        f"N = {a.particles}, seed {a.seed}. Metric: Kümmerle et al. (2009) relations, "
-        "mean ± sample std.",
+        f"{os.cpu_count()} logical CPUs, threads {a.threads or 'all'}. N = {a.particles}. Metric: Kümmerle "
+        "et al. (2009) relations, mean translational error of a run; the tables give its mean, median "
+        "and worst over seeds. `defaults`: rbpf-slam's parameters, loop closure on; `--preset gmapping`: "
+        "GMapping's parameters, no loop closure.",
         "",
-        "| log | relations | trans. error [m] | rot. error [deg] | bound | N | seed | threads | updates | time [s] | ms/update | peak RSS [MB] | upstream GMapping |",
+        "| log | settings | seeds | mean [m] | median [m] | worst [m] | best [m] | bound (mean) | bound (worst) "
+        "| mean time [s] | closures (mean) | upstream GMapping | Cartographer |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for name, s, ev in rows:
-        lines.append(f"| {name} " + row(s, ev, BOUNDS.get(name)) + f" {GMAPPING.get(name, '')} |")
-    lines += ["", "Time per phase [s]:", "",
-              "| log | motion | matching | weighting | resampling | map update |", "|---|---|---|---|---|---|"]
-    for name, s, _ in rows:
-        t = s["time_s"]
-        lines.append(f"| {name} | {t['motion']:.2f} | {t['matching']:.2f} | {t['weighting']:.2f} "
-                     f"| {t['resampling']:.2f} | {t['map_update']:.2f} |")
+    for name, setting, runs in groups:
+        if not runs:
+            continue
+        errs = [r["eval"]["trans_m"]["mean"] for r in runs]
+        mean_b, worst_b = BOUNDS.get((name, setting), (None, None))
+        seeds = f"{runs[0]['seed']}-{runs[-1]['seed']}" if len(runs) > 1 else str(runs[0]["seed"])
+        lines.append(
+            f"| {name} | {setting} | {seeds} | {statistics.mean(errs):.4f} | {statistics.median(errs):.4f} "
+            f"| {max(errs):.4f} | {min(errs):.4f} | {verdict(statistics.mean(errs), mean_b)} "
+            f"| {verdict(max(errs), worst_b)} "
+            f"| {statistics.mean(r['summary']['time_s']['total'] for r in runs):.1f} "
+            f"| {statistics.mean(loops(r['summary'])[0] for r in runs):.1f} "
+            f"| {GMAPPING.get(name, '')} | {CARTOGRAPHER.get(name, '')} |")
+    lines += ["", "Every run:", "",
+              "| log | settings | seed | relations | trans. error [m] | rot. error [deg] | updates | time [s] "
+              "| longest update [ms] | closures accepted | corrections | search [s] | optimise [s] "
+              "| peak RSS [MB] |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, setting, runs in groups:
+        for r in runs:
+            s, ev = r["summary"], r["eval"]
+            acc, corr, t = loops(s)
+            lines.append(
+                f"| {name} | {setting} | {r['seed']} | {ev['matched']}/{ev['relations']} "
+                f"| {ev['trans_m']['mean']:.4f} ± {ev['trans_m']['std']:.4f} "
+                f"| {ev['rot_deg']['mean']:.3f} ± {ev['rot_deg']['std']:.3f} | {s['filter']['updates']} "
+                f"| {s['time_s']['total']:.1f} | {s['update_ms']['max_with_loop_closure']:.0f} | {acc} | {corr} "
+                f"| {t.get('search', 0.0):.2f} | {t.get('optimise', 0.0):.2f} "
+                f"| {s['memory']['peak_rss_bytes'] / 1e6:.0f} |")
+    pictures = []
+    for name, setting, runs in groups:
+        if name == "mit-killian" and runs and runs[0]["seed"] == 0:
+            tag = "defaults" if setting == "defaults" else "gmapping"
+            dest = os.path.join(os.path.dirname(a.out), "results", f"mit-killian-{tag}-seed0.png")
+            os.makedirs(os.path.dirname(dest), exist_ok=True)
+            shutil.copyfile(os.path.join(runs[0]["out"], "map.png"), dest)
+            pictures.append((setting, os.path.relpath(dest, os.path.dirname(a.out)),
+                             runs[0]["eval"]["trans_m"]["mean"]))
+    if pictures:
+        lines += ["", "## MIT Killian Court, seed 0", ""]
+        for setting, path, err in pictures:
+            lines += [f"`{setting}` ({err:.3f} m):", "", f"![MIT Killian Court, {setting}]({path})", ""]
     lines += ["", "Notes:", "",
-              "- Trajectory: the best particle's path at every update; scans between two updates",
-              "  are placed from both neighbouring updates with odometry and blended by time",
-              "  (`ParticleFilter::best_trajectory`).",
-              "- The free-cell check of the beam score is off by default (`free_cell_check`): GMapping's",
-              "  own check reads a cell half a map away, so in effect GMapping has none, and enabling a",
-              "  real check made Intel and MIT Killian worse in our measurements.",
+              "- Trajectory: the best particle's path at every update (after loop closure, the optimised",
+              "  path); scans between two updates are placed from both neighbouring updates with odometry",
+              "  and blended by time (`core/trajectory_interpolation.h`).",
+              "- `longest update` is the filter update plus its loop search and optimisation.",
               "- Times are wall-clock on a shared machine: compare ratios from one run only",
               "  (`tools/benchmark.py` for speed-ups)."]
     if extra:
-        lines += ["", "## Beyond the defaults", "",
-                  "Runs with other settings, each against its issue's bound; N is the final count",
-                  "(a memory budget lowers and raises it: `changes` counts those events, `lowest` is",
-                  "the smallest N it set).", "",
-                  "| log | settings | relations | trans. error [m] | rot. error [deg] | bound | N | seed "
-                  "| threads | updates | time [s] | ms/update | peak RSS [MB] | changes | lowest |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-        for name, what, bound, s, ev in extra:
+        lines += ["", "## Beyond the two settings", "",
+                  "| log | settings | seed | trans. error [m] | bound | N (final) | lowest N | time [s] |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for name, what, bound, r in extra:
+            s, ev = r["summary"], r["eval"]
             changes = s.get("memory_budget", {}).get("particle_changes", [])
             lowest = min([c["to"] for c in changes], default=s["filter"]["particles_final"])
-            lines.append(f"| {name} | {what} " + row(s, ev, bound) + f" {len(changes)} | {lowest} |")
-    os.makedirs(os.path.dirname(a.out), exist_ok=True)
+            lines.append(f"| {name} | {what} | {r['seed']} | {ev['trans_m']['mean']:.4f} "
+                         f"| {verdict(ev['trans_m']['mean'], bound)} | {s['filter']['particles_final']} "
+                         f"| {lowest} | {s['time_s']['total']:.1f} |")
+    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     with open(a.out, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -132,7 +132,9 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                         {"correction_m", std::hypot(c.pose_after.x - c.pose_before.x, c.pose_after.y - c.pose_before.y)},
                         {"correction_rad", normalize_angle(c.pose_after.theta - c.pose_before.theta)}});
   j["loop_closure"]["closures"] = closures;
-  j["update_ms"] = {{"mean", 1e3 * mean_update_s}, {"max", 1e3 * s.max_update_s}};
+  // max: the filter's longest update; max_with_loop_closure: with its loop search, optimisation and rebase.
+  j["update_ms"] = {{"mean", 1e3 * mean_update_s}, {"max", 1e3 * s.max_update_s},
+                    {"max_with_loop_closure", 1e3 * pipeline_.max_update_s()}};
   j["memory"] = {{"peak_rss_bytes", peak_rss_bytes()},
                  {"filter_bytes", m.total_bytes()},
                  {"unique_tiles", m.unique_tiles},

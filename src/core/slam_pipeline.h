@@ -25,6 +25,8 @@ class SlamPipeline {
   bool process(const LaserScan& scan);
   // Whether the latest update moved the path by a loop closure.
   bool corrected() const { return corrected_; }
+  // The longest update: the filter's, its loop search, optimisation and rebase together [s].
+  double max_update_s() const { return max_update_s_; }
 
   const ParticleFilter& filter() const { return filter_; }
   ParticleFilter& filter() { return filter_; }
@@ -37,6 +39,7 @@ class SlamPipeline {
   ParticleFilter filter_;
   LoopCloser loops_;
   bool corrected_ = false;
+  double max_update_s_ = 0.0;
 };
 
 }  // namespace rbpf

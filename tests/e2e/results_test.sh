@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# tools/results.py on a simulated log laid out like the benchmark datasets: the
-# table row is the run's own eval, a missing log is skipped, and the runs
-# beyond the defaults are only made for the logs they name.
+# tools/results.py on a simulated log laid out like the benchmark datasets:
+# every run's row is its own eval, the summary's mean, median and worst are
+# those of the runs, both settings run (the preset without loop closure), a
+# missing log is skipped and a missing binary fails.
 # Usage: results_test.sh PATH/TO/rbpf-slam PATH/TO/tools/results.py
 set -u
 bin=$1
@@ -12,40 +13,42 @@ mkdir -p "$tmp/data"
 check "simulate exits 0" test $? -eq 0
 gzip -c "$tmp/sim/office.clf" > "$tmp/data/office.clf.gz"
 cp "$tmp/sim/office.relations" "$tmp/data/office.relations"
-python3 "$tool" --datasets "$tmp/data" --bin "$bin" --particles 8 --threads 1 \
+python3 "$tool" --datasets "$tmp/data" --bin "$bin" --particles 8 --threads 1 --seeds 0-2 \
   --out "$tmp/R.md" --work "$tmp/work" office nowhere > /dev/null 2> "$tmp/err.txt"
 check "results.py exits 0" test $? -eq 0
 cat "$tmp/R.md"
 check "a missing log is skipped, by name" grep -q 'skipping nowhere: not found' "$tmp/err.txt"
-# The row's error is eval's on the same trajectory, to 4 decimals.
-"$bin" eval --relations "$tmp/data/office.relations" "$tmp/work/office/trajectory.txt" > "$tmp/eval.txt"
-mean=$(sed -n 's/^translational error: \([0-9.]*\) +- \([0-9.]*\) m.*/\1 ± \2/p' "$tmp/eval.txt")
-check "eval printed a mean ($mean)" test -n "$mean"
-check "the row carries eval's mean and 8 particles" grep -q "^| office | [0-9]*/[0-9]* | $mean | .* | 8 | 0 | 1 |" "$tmp/R.md"
-check "the main table has no bound for an unknown log" grep -q "^| office | [0-9]*/[0-9]* | $mean | [0-9.]* ± [0-9.]* |  | 8 |" "$tmp/R.md"
-check "no run beyond the defaults for this log" bash -c "! grep -q 'Beyond the defaults' '$tmp/R.md'"
-# Under MIT Killian's name the log gets its bound and the runs beyond the
-# defaults (N = 300 in 1 GiB: never near the budget on a 20 s log; the 0.5 m
-# update interval).
+means=()
+for s in 0 1 2; do
+  "$bin" eval --relations "$tmp/data/office.relations" "$tmp/work/office-defaults-seed$s/trajectory.txt" > "$tmp/eval.txt"
+  mean=$(sed -n 's/^translational error: \([0-9.]*\) +- \([0-9.]*\) m.*/\1 ± \2/p' "$tmp/eval.txt")
+  check "seed $s: eval printed a mean ($mean)" test -n "$mean"
+  check "seed $s: its row carries eval's mean" grep -q "^| office | defaults | $s | [0-9]*/[0-9]* | $mean |" "$tmp/R.md"
+  means+=("${mean%% *}")
+done
+stats=$(printf '%s\n' "${means[@]}" | python3 -c "
+import statistics, sys
+v = [float(x) for x in sys.stdin]
+print(f'{statistics.mean(v):.4f} | {statistics.median(v):.4f} | {max(v):.4f} | {min(v):.4f}')")
+check "the summary row: mean, median, worst, best of the seeds ($stats)" \
+  grep -q "^| office | defaults | 0-2 | $stats |" "$tmp/R.md"
+check "the preset ran at every seed" grep -c "^| office | --preset gmapping | [012] |" "$tmp/R.md"
+check "the preset has no loop closure" grep -q '"loop_closure": false' "$tmp/work/office-gmapping-seed0/summary.json"
+check "the defaults have it" grep -q '"loop_closure": true' "$tmp/work/office-defaults-seed0/summary.json"
+check "no bound for an unknown log" grep -q "^| office | defaults | 0-2 | $stats |  |  |" "$tmp/R.md"
+# Under MIT Killian's name: its bounds, its own seeds, and the map pictures.
 mkdir -p "$tmp/mit"
 "$bin" simulate --out "$tmp/short/office.clf" --duration 20 > /dev/null 2>&1
 gzip -c "$tmp/short/office.clf" > "$tmp/mit/mit-killian.clf.gz"
 cp "$tmp/short/office.relations" "$tmp/mit/mit-killian.relations"
-python3 "$tool" --datasets "$tmp/mit" --bin "$bin" --particles 8 --threads 1 \
-  --out "$tmp/M.md" --work "$tmp/mwork" mit-killian > /dev/null 2>&1
+python3 "$tool" --datasets "$tmp/mit" --bin "$bin" --particles 8 --threads 1 --mit-seeds 0-1 \
+  --out "$tmp/M/RESULTS.md" --work "$tmp/mwork" mit-killian > /dev/null 2>&1
 check "results.py mit-killian exits 0" test $? -eq 0
-sed -n '/Beyond/,$p' "$tmp/M.md"
-"$bin" eval --relations "$tmp/mit/mit-killian.relations" "$tmp/mwork/mit-killian/trajectory.txt" > "$tmp/meval.txt"
-mmean=$(sed -n 's/^translational error: \([0-9.]*\) +- \([0-9.]*\) m.*/\1 ± \2/p' "$tmp/meval.txt")
-check "the bound of issue #2" grep -q "^| mit-killian | [0-9]*/[0-9]* | $mmean | .* | ≤ 0.500 ✓ | 8 |" "$tmp/M.md"
-check "the run beyond the defaults, its bound, 300 particles, no budget change" \
-  grep -q "^| mit-killian | N = 300 in 1 GiB, match_from_odometry | .* | ≤ 0.122 [✓✗] | 300 | 0 | 1 | .* | 0 | 300 |$" "$tmp/M.md"
-check "its options reached the run" grep -q '"match_from_odometry": true' "$tmp/mwork/mit-killian-extra0/summary.json"
-check "the same at seed 1" \
-  grep -q "^| mit-killian | N = 300 in 1 GiB, match_from_odometry | .* | ≤ 0.122 [✓✗] | 300 | 1 | 1 | .* | 0 | 300 |$" "$tmp/M.md"
-check "the 0.5 m interval run, its bound, 30 particles" \
-  grep -q "^| mit-killian | N = 30, linear_update_m = 0.5, lskip = 1 | .* | ≤ 0.500 [✓✗] | 30 | 0 | 1 |" "$tmp/M.md"
-check "its options reached it" grep -q '"linear_update_m": 0.5' "$tmp/mwork/mit-killian-extra2/summary.json"
+check "MIT's bounds on the mean and the worst seed" \
+  grep -q "^| mit-killian | defaults | 0-1 | .* | ≤ 0.100 [✓✗] | ≤ 0.200 [✓✗] |" "$tmp/M/RESULTS.md"
+check "the preset's bound" grep -q "^| mit-killian | --preset gmapping | 0-1 | .* | ≤ 1.320 [✓✗] |" "$tmp/M/RESULTS.md"
+check "the map pictures" test -s "$tmp/M/results/mit-killian-defaults-seed0.png" -a -s "$tmp/M/results/mit-killian-gmapping-seed0.png"
+check "linked from the page" grep -q "(results/mit-killian-defaults-seed0.png)" "$tmp/M/RESULTS.md"
 python3 "$tool" --datasets "$tmp/data" --bin "$tmp/no-such-binary" --out "$tmp/R2.md" --work "$tmp/w2" office > /dev/null 2>&1
 check "a missing binary fails" test $? -ne 0
 finish
