@@ -84,7 +84,7 @@ struct SlamConfig {
   double loop_angle_per_m = 0.0005;     // ~0.03 deg per metre driven
   double loop_max_angle_rad = 0.35;     // 20 deg
   double loop_query_travel_m = 10.0;    // the query: scans of the last this many metres
-  double loop_search_every_m = 3.0;     // travel between two searches
+  double loop_search_every_m = 5.0;     // travel between two searches
   int loop_max_reference_nodes = 150;   // the nearest candidates make the reference
   double loop_resolution_m = 0.1;       // correlation grid cell and search step
   double loop_blur_m = 0.1;             // σ of the grid's blur
@@ -101,8 +101,11 @@ struct SlamConfig {
   double chain_sigma_per_m = 0.02;
   double chain_sigma_rad = 0.002;
   double chain_sigma_rad_per_m = 0.002;
-  double loop_min_correction_m = 0.02;  // the map is rebuilt when the current pose moves more
-  double loop_min_correction_rad = 0.005;
+  // Below these the filter's own matcher holds the map (its basin is ~0.1-0.2 m),
+  // and a rebuild only perturbs it (measured on Intel: corrections of 0.1-0.17 m
+  // made seeds 0 and 4 worse); beyond them the path has drifted out of reach.
+  double loop_min_correction_m = 0.25;  // the map is rebuilt when the current pose moves more
+  double loop_min_correction_rad = 0.05;
 
   // Returns one message per bad value ("particles must be >= 1, got 0"); empty if valid.
   std::vector<std::string> validate() const;
