@@ -65,5 +65,21 @@ TEST(LoopClosure, TheBackEndGivesTheSameResultForAnyThreadCount) {
   EXPECT_EQ(one.map.cells, three.map.cells);
 }
 
+// Odometry that loses 20 degrees in the first fast turn (wheel slip): the
+// filter's own proposal (motion noise at 0.5 rad updates, then the climb)
+// takes it up on this world; the map must not bend. The raw odometry is off
+// by the whole loss from that turn on.
+TEST(LoopClosure, AFastTurnThatLosesTwentyDegreesStaysRight) {
+  test::TempDir dir;
+  SimulatorOptions sim;
+  sim.seed = 1;
+  sim.duration_s = 150.0;
+  sim.turn_loss_deg = 20.0;
+  simulate(sim, dir.file("t.clf"), dir.file("t.gt.txt"), dir.file("t.relations"));
+  const test::PipelineResult r = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), config(true, 0));
+  EXPECT_LT(r.eval.trans_m.mean, 0.05);  // measured 0.026 (0.025 without the loss)
+  EXPECT_LT(r.eval.rot_deg.mean, 1.5);
+}
+
 }  // namespace
 }  // namespace rbpf
