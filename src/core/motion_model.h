@@ -22,9 +22,18 @@ struct MotionNoise {
   double stt = 0.2;
 };
 
+// The standard deviations of a sample's noise (the formula above).
+struct MotionSigma {
+  double x = 0.0, y = 0.0, theta = 0.0;
+};
+
 class MotionModel {
  public:
   explicit MotionModel(const MotionNoise& noise) : noise_(noise) {}
+
+  // σx, σy, σθ for the odometry increment δ (robot frame): the one place
+  // the formula lives (sample() and the improved proposal's prior use it).
+  MotionSigma sigma(const Pose2& increment) const;
 
   Pose2 sample(const Pose2& pose, const Pose2& odom_prev, const Pose2& odom_now,
                RandomStream& rng) const;

@@ -249,11 +249,9 @@ MotionPrior ParticleFilter::motion_prior(const Particle& p) const {
   const Pose2 u = between(p.node->scan->odometry, last_odometry_);
   MotionPrior prior;
   prior.mean = odometry_prediction(p);
-  const double ax = std::fabs(u.x), ay = std::fabs(u.y), at = std::fabs(u.theta);
-  const double sxy = 0.3 * config_.srr;
-  prior.sigma = {std::max(config_.srr * ax + config_.str * at + sxy * ay, config_.llsamplestep),
-                 std::max(config_.srr * ay + config_.str * at + sxy * ax, config_.llsamplestep),
-                 std::max(config_.stt * at + config_.srt * std::hypot(u.x, u.y), config_.lasamplestep)};
+  const MotionSigma sd = motion_.sigma(u);
+  prior.sigma = {std::max(sd.x, config_.llsamplestep), std::max(sd.y, config_.llsamplestep),
+                 std::max(sd.theta, config_.lasamplestep)};
   return prior;
 }
 
