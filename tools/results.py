@@ -7,7 +7,8 @@ every seed, then `rbpf-slam eval --json`; the tables (mean, median and worst
 over seeds, then every run) are made from summary.json and the eval JSON,
 never typed by hand. One seed hides the spread: MIT Killian runs seeds 0-9,
 the others 0-4. The maps of MIT at seed 0 in both settings are copied next to
-the page. The runs of EXTRA (settings beyond these, each with its issue's
+the page; the back-end's cost goes into BENCHMARKS.md beside it (its own
+section, replaced on every run). The runs of EXTRA (settings beyond these, each with its issue's
 bound) are made with --extra. Usage:
     tools/results.py [--datasets DIR] [--particles 30] [--threads 0] [--seeds 0-4]
                      [--mit-seeds 0-9] [--out docs/RESULTS.md] [--work out/results]
@@ -192,6 +193,49 @@ def main():
     with open(a.out, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
+    write_cost_section(os.path.join(os.path.dirname(a.out), "BENCHMARKS.md"), groups, commit, a.threads)
+
+
+MARK_BEGIN = "<!-- tools/results.py: loop-closure cost -->"
+MARK_END = "<!-- end of tools/results.py's section -->"
+
+
+def write_cost_section(path, groups, commit, threads):
+    """The back-end's cost per log into BENCHMARKS.md, between its markers (replaced on every run)."""
+    rows = ["## Loop closure: cost per run (tools/results.py)", "",
+            f"From the runs of docs/RESULTS.md (commit `{commit}`, threads {threads or 'all'}, on {cpu_model()}); "
+            "means over seeds, and the worst seed for the longest update. The loop work of one update is "
+            "bounded by `loop_max_evaluations` point lookups (a search that meets it is `capped`: nothing is "
+            "taken from it).", "",
+            "| log | settings | seeds | whole run [s] | filter updates [s] | loop search [s] | optimise [s] "
+            "| map rebuilds [s] | longest update, filter [ms] | longest update with the back-end [ms] "
+            "| longest search [ms] | longest optimisation [ms] | searches | capped |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, setting, runs in groups:
+        if not runs:
+            continue
+        ss = [r["summary"] for r in runs]
+        lc = [x.get("loop_closure", {}) for x in ss]
+        t = [x.get("time_s", {}) for x in lc]
+        mean = lambda v: statistics.mean(v) if v else 0.0
+        rows.append(
+            f"| {name} | {setting} | {runs[0]['seed']}-{runs[-1]['seed']} "
+            f"| {mean([x['time_s']['total'] for x in ss]):.1f} | {mean([x['time_s']['updates'] for x in ss]):.1f} "
+            f"| {mean([y.get('search', 0.0) for y in t]):.2f} | {mean([y.get('optimise', 0.0) for y in t]):.2f} "
+            f"| {mean([y.get('rebuild', 0.0) for y in t]):.2f} "
+            f"| {max(x['update_ms']['max'] for x in ss):.0f} "
+            f"| {max(x['update_ms'].get('max_with_loop_closure', 0.0) for x in ss):.0f} "
+            f"| {1e3 * max(y.get('max_search', 0.0) for y in t):.0f} "
+            f"| {1e3 * max(y.get('max_optimise', 0.0) for y in t):.0f} "
+            f"| {mean([x.get('searches', 0) for x in lc]):.0f} | {mean([x.get('capped', 0) for x in lc]):.1f} |")
+    section = MARK_BEGIN + "\n" + "\n".join(rows) + "\n" + MARK_END
+    text = open(path).read() if os.path.exists(path) else ""
+    if MARK_BEGIN in text and MARK_END in text:
+        text = text[:text.index(MARK_BEGIN)] + section + text[text.index(MARK_END) + len(MARK_END):]
+    else:
+        text = text.rstrip("\n") + ("\n\n" if text else "") + section + "\n"
+    with open(path, "w") as f:
+        f.write(text)
 
 
 if __name__ == "__main__":

@@ -142,7 +142,8 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                  {"tile_bytes", m.tile_bytes},
                  {"tile_index_bytes", m.tile_index_bytes},
                  {"trajectory_nodes", m.trajectory_nodes},
-                 {"trajectory_bytes", m.trajectory_bytes}};
+                 {"trajectory_bytes", m.trajectory_bytes},
+                 {"loop_closure_bytes", m.back_end_bytes}};
   nlohmann::json changes = nlohmann::json::array();
   for (const ParticleCountChange& e : s.particle_changes)
     changes.push_back({{"update", e.update}, {"from", e.from}, {"to", e.to}, {"held_bytes", e.held_bytes}});

@@ -27,8 +27,9 @@ struct FilterMemory {
   size_t trajectory_nodes = 0;
   size_t trajectory_bytes = 0;  // nodes and the scans they keep
   size_t scan_record_bytes = 0;
+  size_t back_end_bytes = 0;  // what the loop-closing back-end holds between updates
   size_t total_bytes() const {
-    return tile_bytes + tile_index_bytes + trajectory_bytes + scan_record_bytes;
+    return tile_bytes + tile_index_bytes + trajectory_bytes + scan_record_bytes + back_end_bytes;
   }
 };
 

@@ -402,7 +402,9 @@ size_t ParticleFilter::map_reserve_bytes() const {
 }
 
 FilterMemory ParticleFilter::memory() const {
-  return memory_.measure(particles_, scans_.capacity() * sizeof(ScanRecord));
+  FilterMemory m = memory_.measure(particles_, scans_.capacity() * sizeof(ScanRecord));
+  m.back_end_bytes = back_end_bytes_;
+  return m;
 }
 
 }  // namespace rbpf

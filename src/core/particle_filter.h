@@ -124,6 +124,10 @@ class ParticleFilter {
   // std::bad_alloc leaves the filter failed(), as process() does.
   void rebase(const std::vector<Pose2>& path_poses);
 
+  // Bytes held beside the filter that count in its memory (and its budget)
+  // from the next update on: the loop-closing back-end's (SlamPipeline).
+  void set_back_end_bytes(size_t bytes) { back_end_bytes_ = bytes; }
+
   const std::vector<Particle>& particles() const { return particles_; }
   // The particles' normalised importance weights, as resampling sees them
   // (normalize_log_weights with weight_gain()); they sum to 1.
@@ -165,6 +169,7 @@ class ParticleFilter {
   int threads_;
   // Declared before everything it counts, so it is destroyed last.
   MemoryAccount memory_;
+  size_t back_end_bytes_ = 0;
   MotionModel motion_;
   ScanMatcher matcher_;
   ProposalParams proposal_params_;

@@ -20,6 +20,7 @@ bool SlamPipeline::process(const LaserScan& scan) {
       filter_.rebase(*poses);
       corrected_ = true;
     }
+    filter_.set_back_end_bytes(loops_.memory_bytes());
   }
   max_update_s_ = std::max(max_update_s_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return true;

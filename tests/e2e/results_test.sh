@@ -37,7 +37,8 @@ check "the preset has no loop closure" grep -q '"loop_closure": false' "$tmp/wor
 check "the defaults have it" grep -q '"loop_closure": true' "$tmp/work/office-defaults-seed0/summary.json"
 check "no bound for an unknown log" grep -q "^| office | defaults | 0-2 | $stats |  |  |" "$tmp/R.md"
 # Under MIT Killian's name: its bounds, its own seeds, and the map pictures.
-mkdir -p "$tmp/mit"
+mkdir -p "$tmp/mit" "$tmp/M"
+printf '# Benchmarks\n\nkept text\n' > "$tmp/M/BENCHMARKS.md"
 "$bin" simulate --out "$tmp/short/office.clf" --duration 20 > /dev/null 2>&1
 gzip -c "$tmp/short/office.clf" > "$tmp/mit/mit-killian.clf.gz"
 cp "$tmp/short/office.relations" "$tmp/mit/mit-killian.relations"
@@ -49,6 +50,11 @@ check "MIT's bounds on the mean and the worst seed" \
 check "the preset's bound" grep -q "^| mit-killian | --preset gmapping | 0-1 | .* | ≤ 1.320 [✓✗] |" "$tmp/M/RESULTS.md"
 check "the map pictures" test -s "$tmp/M/results/mit-killian-defaults-seed0.png" -a -s "$tmp/M/results/mit-killian-gmapping-seed0.png"
 check "linked from the page" grep -q "(results/mit-killian-defaults-seed0.png)" "$tmp/M/RESULTS.md"
+check "the cost section in BENCHMARKS.md" grep -q "^| office | defaults | 0-2 | " "$tmp/BENCHMARKS.md"
+python3 "$tool" --datasets "$tmp/mit" --bin "$bin" --particles 8 --threads 1 --mit-seeds 0 \
+  --out "$tmp/M/RESULTS.md" --work "$tmp/mwork" mit-killian > /dev/null 2>&1
+check "a second run replaces its section" test "$(grep -c 'loop-closure cost -->' "$tmp/M/BENCHMARKS.md")" -eq 1
+check "and keeps the page's own text" grep -q '^kept text$' "$tmp/M/BENCHMARKS.md"
 python3 "$tool" --datasets "$tmp/data" --bin "$tmp/no-such-binary" --out "$tmp/R2.md" --work "$tmp/w2" office > /dev/null 2>&1
 check "a missing binary fails" test $? -ne 0
 finish
