@@ -187,6 +187,14 @@ std::optional<LoopCloser::Found> LoopCloser::search(const std::vector<const Traj
     add_endpoints(*path[k], here, config_, query);
   }
   const CorrelativeMatcherParams params = matcher_params(config_);
+  // Reference points no query point can reach (beyond the window plus the
+  // query's range, plus the blur) change no score: they are left out of the grid.
+  const double reach = win.linear_m + params.max_point_range_m + 3.0 * params.blur_sigma_m;
+  reference.erase(std::remove_if(reference.begin(), reference.end(),
+                                 [&](const Eigen::Vector2d& p) {
+                                   return std::fabs(p.x() - here.x) > reach || std::fabs(p.y() - here.y) > reach;
+                                 }),
+                  reference.end());
   const CorrelationGrid grid(thin(reference, 0.5 * params.resolution_m), params.resolution_m,
                              params.blur_sigma_m, correlation_levels(win.linear_m, params.resolution_m));
   // Two query points per search cell's width are plenty for the search; the
