@@ -84,6 +84,8 @@ const std::vector<Field>& fields() {
       {"chain_sigma_rad_per_m", &SlamConfig::chain_sigma_rad_per_m, "graph: update-to-update std per metre [rad/m]"},
       {"loop_min_correction_m", &SlamConfig::loop_min_correction_m, "rebuild the map when the pose moves more [m]"},
       {"loop_min_correction_rad", &SlamConfig::loop_min_correction_rad, "or turns more [rad]"},
+      {"loop_confirm_m", &SlamConfig::loop_confirm_m, "a larger correction needs the next search within [m]"},
+      {"loop_confirm_rad", &SlamConfig::loop_confirm_rad, "and within [rad]"},
   };
   return table;
 }

@@ -117,6 +117,7 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                        {"accepted", ls.accepted},
                        {"rejected_ambiguous", ls.rejected_ambiguous},
                        {"rejected_inconsistent", ls.rejected_inconsistent},
+                       {"rejected_unconfirmed", ls.rejected_unconfirmed},
                        {"capped", ls.capped},
                        {"optimisations", ls.optimisations},
                        {"corrections", s.rebases},

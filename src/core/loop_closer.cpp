@@ -119,6 +119,36 @@ std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const 
   edge.measurement = found->measured;
   edge.information = information(config_.loop_sigma_m, config_.loop_sigma_rad);
   edge.robust = true;
+  // Where the match puts the robot, and the correction of the world that takes it there.
+  const Pose2 matched = compose(path[static_cast<size_t>(found->anchor)]->pose, found->measured);
+  const Pose2 correction = compose(matched, inverse(path.back()->pose));
+  const Pose2 shift = between(path.back()->pose, matched);
+  const bool large = std::hypot(shift.x, shift.y) > config_.loop_min_correction_m ||
+                     std::fabs(shift.theta) > config_.loop_min_correction_rad;
+  bool confirmed = false;
+  if (pending_) {
+    // The pending closure's correction, applied to the pose now, must agree
+    // with this match: two searches, loop_search_every_m apart, saw the same shift.
+    const Pose2 predicted = compose(pending_->correction, path.back()->pose);
+    confirmed = distance(predicted, matched) <= config_.loop_confirm_m &&
+                std::fabs(normalize_angle(predicted.theta - matched.theta)) <= config_.loop_confirm_rad;
+    pending_->closure.accepted = confirmed;
+    if (confirmed) {
+      loop_edges_.push_back(pending_->edge);
+      ++stats_.accepted;
+    } else {
+      ++stats_.rejected_unconfirmed;
+    }
+    closures_.push_back(pending_->closure);
+    pending_.reset();
+  }
+  if (large && !confirmed) {
+    // A correction beyond the filter's own reach waits for a second search
+    // to agree: a corridor can match itself once, seldom twice the same way.
+    closure.pose_after = matched;
+    pending_ = Pending{edge, correction, closure};
+    return std::nullopt;
+  }
   loop_edges_.push_back(edge);
 
   const Clock::time_point t1 = Clock::now();

@@ -28,6 +28,10 @@
 //               kernel), optimised by PoseGraph; a closure whose error after
 //               optimising is over loop_max_residual σ is dropped as
 //               inconsistent with the others.
+//   confirmation a closure that would move the current pose by more than
+//               loop_min_correction_* (beyond the filter's own reach) is
+//               taken only when the next search finds the same correction
+//               (within loop_confirm_m / loop_confirm_rad); then both are.
 // The work of one search is bounded by loop_max_evaluations point lookups
 // and loop_max_reference_nodes.
 //
@@ -66,6 +70,7 @@ struct LoopStats {
   size_t accepted = 0;
   size_t rejected_ambiguous = 0;     // a rival within the uniqueness ratio
   size_t rejected_inconsistent = 0;  // dropped after optimising (residual over the bound)
+  size_t rejected_unconfirmed = 0;   // a large correction the next search did not repeat
   size_t capped = 0;                 // stopped at loop_max_evaluations: nothing taken
   size_t optimisations = 0;
   size_t corrections = 0;            // optimisations that moved the current pose enough to rebase
@@ -110,8 +115,17 @@ class LoopCloser {
   // or nothing when the newest edge was dropped as inconsistent.
   std::optional<std::vector<Pose2>> optimise(const std::vector<const TrajectoryNode*>& path);
 
+  // A closure whose correction is beyond loop_min_correction_*, waiting for
+  // the next search to agree (loop_confirm_*).
+  struct Pending {
+    PoseGraphEdge edge;
+    Pose2 correction;  // world frame: matched pose ⊕ current pose⁻¹
+    LoopClosure closure;
+  };
+
   SlamConfig config_;
   ScanMatcher matcher_;
+  std::optional<Pending> pending_;
   std::vector<PoseGraphEdge> loop_edges_;  // accepted closures, node indices = update numbers
   std::vector<LoopClosure> closures_;
   size_t published_ = 0;

@@ -113,7 +113,8 @@ std::vector<std::string> SlamConfig::validate() const {
   for (const auto& [name, v] : {std::pair{"chain_sigma_per_m", chain_sigma_per_m},
                                 {"chain_sigma_rad_per_m", chain_sigma_rad_per_m},
                                 {"loop_min_correction_m", loop_min_correction_m},
-                                {"loop_min_correction_rad", loop_min_correction_rad}})
+                                {"loop_min_correction_rad", loop_min_correction_rad},
+                                {"loop_confirm_m", loop_confirm_m}, {"loop_confirm_rad", loop_confirm_rad}})
     require(e, finite_non_negative(v) && v <= 100.0, name, "in [0, 100]", v);
   require(e, finite_positive(loop_max_residual), "loop_max_residual", "> 0", loop_max_residual);
   return e;

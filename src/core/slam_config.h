@@ -106,6 +106,9 @@ struct SlamConfig {
   // made seeds 0 and 4 worse); beyond them the path has drifted out of reach.
   double loop_min_correction_m = 0.25;  // the map is rebuilt when the current pose moves more
   double loop_min_correction_rad = 0.05;
+  // A correction beyond those is taken when the next search agrees to within:
+  double loop_confirm_m = 0.3;
+  double loop_confirm_rad = 0.03;
 
   // Returns one message per bad value ("particles must be >= 1, got 0"); empty if valid.
   std::vector<std::string> validate() const;
