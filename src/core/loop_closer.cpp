@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <unordered_set>
 
 #include "core/correlative_matcher.h"
@@ -231,11 +230,6 @@ std::optional<LoopCloser::Found> LoopCloser::search(const std::vector<const Traj
   // refinement below takes one per map cell.
   CorrelativeMatch m = correlative_search(grid, thin(query, 2.0 * params.resolution_m), win, params);
   Found f;
-#ifdef RBPF_LOOP_TRACE
-  std::fprintf(stderr, "search u=%d cand=%zu ref=%zu query=%zu win=%.2f ang=%.3f found=%d uniq=%d capped=%d score=%.3f second=%.3f evals=%lld\n",
-               path.back()->update, candidates.size(), reference.size(), query.size(), win.linear_m, win.angular_rad,
-               m.found, m.unique, m.capped, m.score, m.second_score, static_cast<long long>(m.evaluations));
-#endif
   if (m.capped) ++stats_.capped;
   if (!m.found) return f;  // a search, nothing taken (score 0)
   f.score = m.score;
