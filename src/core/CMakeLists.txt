@@ -16,6 +16,7 @@ add_library(rbpf_core STATIC
   particle_filter.cpp
   pose_graph.cpp
   correlative_matcher.cpp
+  tracking_guard.cpp
   loop_closer.cpp
   slam_pipeline.cpp
 )

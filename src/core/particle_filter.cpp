@@ -56,6 +56,7 @@ ParticleFilter::ParticleFilter(const SlamConfig& config)
       threads_(resolve_threads(config.threads)),
       motion_(MotionNoise{config.srr, config.srt, config.str, config.stt}),
       matcher_(scan_matcher_params(config)),
+      guard_(config),
       proposal_params_{config.llsamplerange, config.llsamplestep, config.lasamplerange,
                        config.lasamplestep},
       budget_(config.memory_budget_bytes, config.particles),
@@ -136,7 +137,8 @@ bool ParticleFilter::process_scan(const LaserScan& input) {
   const auto shared = keep();
   const ScanPoints points = make_scan_points(*shared, config_);
   stats_.beams_hit += points.hits.size();
-  match_and_weigh(points);
+  const double since_s = input.timestamp_s - last_update_time_s_;
+  match_and_weigh(points, since_s > 0.0 ? angular_since_update_rad_ / since_s : 0.0);
   resample_if_needed(shared);
   integrate(points);
 
@@ -192,24 +194,54 @@ void ParticleFilter::sample_motion(const Pose2& odom_from, const Pose2& odom_to)
   stats_.phases.motion_s += seconds_since(t0);
 }
 
-void ParticleFilter::match_and_weigh(const ScanPoints& points) {
+void ParticleFilter::match_and_weigh(const ScanPoints& points, double turn_rate_rad_s) {
   Clock::time_point t0 = Clock::now();
   const int n = static_cast<int>(particles_.size());
   // Each particle's outcome goes to its own slot and is applied once every
   // match is done: if one throws (out of memory), no particle has been moved
   // or weighted by this scan.
   struct Outcome {
+    MatchResult match;
     Pose2 pose;
     double log_likelihood = 0.0;
     bool matched = false;
+    bool guarded = false;  // took the guard's pose
   };
   std::vector<Outcome> outcomes(static_cast<size_t>(n));
   parallel_for(n, threads_, true, Schedule::kDynamic, [&](int i) {
     const Particle& p = particles_[static_cast<size_t>(i)];
+    outcomes[static_cast<size_t>(i)].match =
+        config_.match_from_odometry ? matcher_.match_best_of(p.map, {p.pose, odometry_prediction(p)}, points)
+                                    : matcher_.match(p.map, p.pose, points);
+  });
+  // The guard looks at the filter as a whole: one particle's climb failing is
+  // a motion sample in the tail, which its weight takes care of; the best one
+  // failing is the odometry leaving every particle outside the basin.
+  double best_score = 0.0;
+  for (const Outcome& o : outcomes) best_score = std::max(best_score, o.match.score);
+  const bool guard_due = guard_.due(TrackingGuard::score_fraction(best_score, points), turn_rate_rad_s);
+  bool guard_lost = false;
+  if (guard_due) {
+    std::vector<MatchResult> searched(static_cast<size_t>(n));
+    parallel_for(n, threads_, true, Schedule::kDynamic, [&](int i) {
+      const Particle& p = particles_[static_cast<size_t>(i)];
+      searched[static_cast<size_t>(i)] = guard_.search(matcher_, p.map, odometry_prediction(p), points);
+    });
+    double best_searched = 0.0;
+    for (const MatchResult& m : searched) best_searched = std::max(best_searched, m.score);
+    guard_lost = guard_.lost(best_score, best_searched);
+    for (size_t i = 0; i < outcomes.size(); ++i) {
+      Outcome& o = outcomes[i];
+      if (guard_lost && guard_.take(o.match.score, searched[i].score)) {
+        o.guarded = true;
+        o.match = searched[i];
+      }
+    }
+  }
+  parallel_for(n, threads_, true, Schedule::kDynamic, [&](int i) {
+    const Particle& p = particles_[static_cast<size_t>(i)];
     Outcome& o = outcomes[static_cast<size_t>(i)];
-    const MatchResult m = config_.match_from_odometry
-                              ? matcher_.match_best_of(p.map, {p.pose, odometry_prediction(p)}, points)
-                              : matcher_.match(p.map, p.pose, points);
+    const MatchResult& m = o.match;
     o.matched = m.score > config_.minimum_score;
     o.pose = o.matched ? m.pose : p.pose;
     // Where the match failed there is no mode to sample around: the particle
@@ -235,6 +267,15 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points) {
     p.log_weight += o.log_likelihood;
     p.lineage_log_likelihood += o.log_likelihood;
     if (!o.matched) ++stats_.unmatched;
+    stats_.guard_particles_moved += o.guarded;
+  }
+  stats_.guard_searches += guard_due;
+  stats_.guard_lost += guard_lost;
+  if (guard_.enabled()) {  // the typical score: the heaviest particle's (the first of equals)
+    size_t best = 0;
+    for (size_t i = 1; i < particles_.size(); ++i)
+      if (particles_[i].log_weight > particles_[best].log_weight) best = i;
+    guard_.observe(TrackingGuard::score_fraction(outcomes[best].match.score, points));
   }
   stats_.phases.matching_s += seconds_since(t0);
 }

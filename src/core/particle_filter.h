@@ -32,6 +32,7 @@
 #include "core/scan_matcher.h"
 #include "core/slam_config.h"
 #include "core/trajectory_interpolation.h"
+#include "core/tracking_guard.h"
 #include "core/trajectory_tree.h"
 
 namespace rbpf {
@@ -75,6 +76,9 @@ struct FilterStats {
   size_t resamplings = 0;
   size_t rebases = 0;      // loop-closure corrections applied (rebase)
   size_t unmatched = 0;    // particle updates where the score stayed <= minimum_score
+  size_t guard_searches = 0;         // updates where TrackingGuard searched
+  size_t guard_lost = 0;             // ... and found the filter lost
+  size_t guard_particles_moved = 0;  // particle updates that took the guard's pose
   double last_neff = 0.0;
   double total_update_s = 0.0;  // time in updates (steps 2-5 and the update's step 1)
   double max_update_s = 0.0;
@@ -157,7 +161,7 @@ class ParticleFilter {
   bool update_due(const LaserScan& scan) const;
   void initialise(const std::shared_ptr<const LaserScan>& scan, const ScanPoints& points);
   void sample_motion(const Pose2& odom_from, const Pose2& odom_to);
-  void match_and_weigh(const ScanPoints& points);
+  void match_and_weigh(const ScanPoints& points, double turn_rate_rad_s);
   // The particle's pose at its last update moved by the odometry since, without noise.
   Pose2 odometry_prediction(const Particle& p) const;
   MotionPrior motion_prior(const Particle& p) const;
@@ -172,6 +176,7 @@ class ParticleFilter {
   size_t back_end_bytes_ = 0;
   MotionModel motion_;
   ScanMatcher matcher_;
+  TrackingGuard guard_;
   ProposalParams proposal_params_;
   ParticleBudget budget_;
   int target_particles_;

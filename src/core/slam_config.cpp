@@ -80,6 +80,17 @@ std::vector<std::string> SlamConfig::validate() const {
   require(e, llsamplerange / llsamplestep <= 10 && lasamplerange / lasamplestep <= 10,
           "llsamplerange/llsamplestep and lasamplerange/lasamplestep", "<= 10 (samples per axis)",
           llsamplerange / llsamplestep);
+  require(e, std::isfinite(guard_score_ratio) && guard_score_ratio >= 0.0 && guard_score_ratio <= 1.0,
+          "guard_score_ratio", "in [0, 1]", guard_score_ratio);
+  require(e, finite_non_negative(guard_turn_rate_rad_s), "guard_turn_rate_rad_s", ">= 0 (rad/s; 0: off)",
+          guard_turn_rate_rad_s);
+  require(e, finite_non_negative(guard_linear_m) && guard_linear_m <= 5.0, "guard_linear_m", "in [0, 5] m",
+          guard_linear_m);
+  require(e, finite_non_negative(guard_angular_rad) && guard_angular_rad <= kPi, "guard_angular_rad",
+          "in [0, pi]", guard_angular_rad);
+  require(e, finite_positive(guard_max_range_m), "guard_max_range_m", "> 0 m", guard_max_range_m);
+  require(e, finite_non_negative(guard_min_gain) && guard_min_gain <= 10.0, "guard_min_gain", "in [0, 10]",
+          guard_min_gain);
   require(e, finite_positive(loop_min_travel_m) && loop_min_travel_m <= 1e5, "loop_min_travel_m",
           "in (0, 1e5] m", loop_min_travel_m);
   require(e, finite_non_negative(loop_window_base_m), "loop_window_base_m", ">= 0", loop_window_base_m);
@@ -148,6 +159,7 @@ void apply_preset(const std::string& name, SlamConfig& c) {
   c.delta_m = 0.05;
   c.occupied_threshold = 0.25;
   c.loop_closure = false;
+  c.tracking_guard = false;
 }
 
 }  // namespace rbpf

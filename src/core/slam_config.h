@@ -69,6 +69,24 @@ struct SlamConfig {
   double delta_m = 0.05;            // cell size
   double occupied_threshold = 0.25; // output map: hits/visits above is occupied
 
+  // --- local guard (TrackingGuard: a correlative search where the climb is lost) ----
+  // Searched when the best climb scores below guard_score_ratio x the typical
+  // score per beam, or the odometry turned at guard_turn_rate_rad_s or faster
+  // (0: never for that alone; at 1 rad/s it moved tail particles on ACES and
+  // made seeds 0-4 worse, docs/LOOP-CLOSURE.md); a particle takes the guard's
+  // pose only if it beats its climb by guard_min_gain.
+  bool tracking_guard = true;
+  double guard_score_ratio = 0.5;
+  double guard_turn_rate_rad_s = 0.0;
+  // The window: ± this in x and y around the odometry prediction, ± this in θ.
+  // Odometry that under-reports a turn does not trigger the angular update, so
+  // a whole loss can land in one update: 55 deg and 0.35 m in the simulated
+  // 60 deg loss of tests/e2e/loop_closure_test.cpp (±20 deg found nothing there).
+  double guard_linear_m = 0.5;
+  double guard_angular_rad = 1.0;     // 57 deg
+  double guard_max_range_m = 15.0;    // scan points beyond are not searched
+  double guard_min_gain = 0.1;
+
   // --- loop closure (LoopCloser: the back-end beside the filter) -------------------
   // At an update, the best particle's earlier nodes at least loop_min_travel_m of
   // travel back whose poses lie within the search window of the current pose

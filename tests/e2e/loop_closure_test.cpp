@@ -67,8 +67,9 @@ TEST(LoopClosure, TheBackEndGivesTheSameResultForAnyThreadCount) {
 
 // Odometry that loses 20 degrees in the first fast turn (wheel slip): the
 // filter's own proposal (motion noise at 0.5 rad updates, then the climb)
-// takes it up on this world; the map must not bend. The raw odometry is off
-// by the whole loss from that turn on.
+// takes it up on this world, before the local guard is due (it never searches
+// here); the map must not bend. The raw odometry is off by the whole loss
+// from that turn on.
 TEST(LoopClosure, AFastTurnThatLosesTwentyDegreesStaysRight) {
   test::TempDir dir;
   SimulatorOptions sim;
@@ -79,6 +80,44 @@ TEST(LoopClosure, AFastTurnThatLosesTwentyDegreesStaysRight) {
   const test::PipelineResult r = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), config(true, 0));
   EXPECT_LT(r.eval.trans_m.mean, 0.05);  // measured 0.026 (0.025 without the loss)
   EXPECT_LT(r.eval.rot_deg.mean, 1.5);
+  EXPECT_EQ(0u, r.stats.guard_searches);
+}
+
+// Odometry that loses 60 degrees in the first fast turn: it under-reports the
+// turn, so the angular update does not fire and the whole loss lands in one
+// update (55 deg and 0.35 m on simulator seed 2), beyond any climb. The local
+// guard (TrackingGuard) finds the best climb far below the typical score,
+// searches ±0.5 m, ±57 deg around each particle's odometry prediction, and the
+// map stays right; without it the map bends from that turn on.
+TEST(LoopClosure, AFastTurnThatLosesSixtyDegreesStaysRightOnlyWithTheLocalGuard) {
+  for (uint64_t seed : {1, 2, 3}) {
+    test::TempDir dir;
+    SimulatorOptions sim;
+    sim.seed = seed;
+    sim.duration_s = 150.0;
+    sim.turn_loss_deg = 60.0;
+    simulate(sim, dir.file("t.clf"), dir.file("t.gt.txt"), dir.file("t.relations"));
+    const test::PipelineResult on = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), config(true, 1));
+    std::printf("60 deg loss, simulator seed %llu: with the guard %.4f m (%zu searches, %zu particle poses moved)\n",
+                static_cast<unsigned long long>(seed), on.eval.trans_m.mean, on.stats.guard_searches,
+                on.stats.guard_particles_moved);
+    EXPECT_LT(on.eval.trans_m.mean, 0.05) << "seed " << seed;  // measured 0.030, 0.028, 0.029
+    EXPECT_GE(on.stats.guard_lost, 1u);
+    if (seed != 1) continue;
+    SlamConfig no_guard = config(true, 1);
+    no_guard.tracking_guard = false;
+    const test::PipelineResult off = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), no_guard);
+    std::printf("60 deg loss, simulator seed 1: without the guard %.4f m\n", off.eval.trans_m.mean);
+    EXPECT_GT(off.eval.trans_m.mean, 0.1);  // measured 0.139 (seeds 2, 3: 0.155, 0.195)
+    EXPECT_EQ(0u, off.stats.guard_searches);
+    // The guard's searches run over particles in parallel: the same result on 3 threads.
+    const test::PipelineResult three = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), config(true, 3));
+    ASSERT_EQ(on.trajectory.size(), three.trajectory.size());
+    for (size_t i = 0; i < on.trajectory.size(); ++i) {
+      ASSERT_EQ(on.trajectory[i].pose.x, three.trajectory[i].pose.x) << "scan " << i;
+      ASSERT_EQ(on.trajectory[i].pose.theta, three.trajectory[i].pose.theta) << "scan " << i;
+    }
+  }
 }
 
 }  // namespace
