@@ -29,6 +29,7 @@ const std::vector<Field>& fields() {
       {"memory_budget_bytes", &SlamConfig::memory_budget_bytes, "cap particles to fit, 0 = none"},
       {"max_range_m", &SlamConfig::max_range_m, "readings >= this are no-return [m]"},
       {"usable_range_m", &SlamConfig::usable_range_m, "readings beyond are not matched [m]"},
+      {"no_return_free_range_m", &SlamConfig::no_return_free_range_m, "no-returns clear free space up to [m], 0: never"},
       {"min_range_m", &SlamConfig::min_range_m, "readings <= this are invalid [m]"},
       {"linear_update_m", &SlamConfig::linear_update_m, "update after this much travel [m]"},
       {"angular_update_rad", &SlamConfig::angular_update_rad, "update after this much turn [rad]"},

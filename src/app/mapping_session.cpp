@@ -100,7 +100,7 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
   j["scans"]["odometry_jumps"] = s.odometry_jumps;
   j["filter"] = {{"updates", s.updates},         {"resamplings", s.resamplings},
                  {"unmatched", s.unmatched},     {"last_neff", s.last_neff},
-                 {"guard_searches", s.guard_searches}, {"guard_lost", s.guard_lost},
+                 {"score_evaluations", s.score_evaluations}, {"guard_searches", s.guard_searches}, {"guard_lost", s.guard_lost},
                  {"guard_particles_moved", s.guard_particles_moved},
                  {"particles_requested", config_.particles},
                  {"particles_final", pipeline_.filter().particles().size()}, {"threads", pipeline_.filter().threads()},

@@ -267,6 +267,7 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points, double turn_rate_
     p.log_weight += o.log_likelihood;
     p.lineage_log_likelihood += o.log_likelihood;
     if (!o.matched) ++stats_.unmatched;
+    stats_.score_evaluations += static_cast<size_t>(o.match.evaluations);
     stats_.guard_particles_moved += o.guarded;
   }
   stats_.guard_searches += guard_due;

@@ -76,6 +76,7 @@ struct FilterStats {
   size_t resamplings = 0;
   size_t rebases = 0;      // loop-closure corrections applied (rebase)
   size_t unmatched = 0;    // particle updates where the score stayed <= minimum_score
+  size_t score_evaluations = 0;  // poses scored by the particles' climbs: the matching's cost, load-free
   size_t guard_searches = 0;         // updates where TrackingGuard searched
   size_t guard_lost = 0;             // ... and found the filter lost
   size_t guard_particles_moved = 0;  // particle updates that took the guard's pose

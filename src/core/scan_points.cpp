@@ -50,8 +50,15 @@ std::vector<Ray> make_rays(const LaserScan& scan, const SlamConfig& config) {
     const float r = scan.ranges_m[i];
     const BeamClass k = classify(r, usable_m, config);
     if (k == BeamClass::Invalid) continue;
+    double range_m = usable_m;  // a return beyond the usable range
+    if (k == BeamClass::Hit) {
+      range_m = r;
+    } else if (r >= config.max_range_m) {  // no return at all (+inf too)
+      if (config.no_return_free_range_m <= 0.0) continue;
+      range_m = std::min(usable_m, config.no_return_free_range_m);
+    }
     const double a = scan.start_angle_rad + static_cast<double>(i) * scan.angle_increment_rad;
-    rays.push_back({a, k == BeamClass::Hit ? static_cast<double>(r) : usable_m, k == BeamClass::Hit});
+    rays.push_back({a, range_m, k == BeamClass::Hit});
   }
   return rays;
 }

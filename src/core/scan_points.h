@@ -3,8 +3,11 @@
 // Every reading is put in one of three classes:
 //   hit       min_range < r < max_range and r <= usable_range: an endpoint that
 //             is matched, weighted and recorded in the particle maps;
-//   no-return r >= max_range or +inf, or a reading beyond usable_range: clears
-//             free space up to usable_range in the output map, nothing else;
+//   no-return r >= max_range or +inf, or a reading beyond usable_range:
+//             nothing in the particle maps; in the output map (make_rays) a
+//             reading beyond usable_range clears free space up to it, and one
+//             at or beyond max_range (no return at all) only up to
+//             min(usable_range, no_return_free_range_m), or not at all for 0;
 //   invalid   NaN, -inf, r <= min_range: ignored.
 // Hits keep their endpoint and their free-check point (the endpoint moved back
 // towards the laser by sqrt(2) cells, GMapping's freeCellRatio) in the laser
@@ -26,7 +29,7 @@ struct BeamPoint {
 
 struct Ray {
   double angle_rad;  // in the laser frame
-  double range_m;    // clipped to usable range
+  double range_m;    // the hit's range, else the free ray's (see above)
   bool hit;          // ends on an obstacle
 };
 

@@ -40,6 +40,8 @@ std::vector<std::string> SlamConfig::validate() const {
   require(e, finite_non_negative(min_range_m), "min_range_m", "a non-negative number",
           min_range_m);
   // Else no reading can be a hit: nothing would ever be matched or mapped.
+  require(e, finite_non_negative(no_return_free_range_m) && no_return_free_range_m <= kMaxRange_m,
+          "no_return_free_range_m", "in [0, 1000] m (0: never)", no_return_free_range_m);
   require(e, min_range_m < max_range_m && min_range_m < usable_range_m, "min_range_m",
           "below max_range_m and usable_range_m", min_range_m);
   require(e, finite_non_negative(linear_update_m), "linear_update_m", ">= 0", linear_update_m);
@@ -158,6 +160,7 @@ void apply_preset(const std::string& name, SlamConfig& c) {
   c.resample_threshold = 0.5;
   c.delta_m = 0.05;
   c.occupied_threshold = 0.25;
+  c.no_return_free_range_m = 0.0;  // GMapping skips readings beyond its max range
   c.loop_closure = false;
   c.tracking_guard = false;
 }

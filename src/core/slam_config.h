@@ -22,6 +22,14 @@ struct SlamConfig {
   double max_range_m = 50.0;     // readings >= this are "no return"
   double usable_range_m = 80.0;  // readings beyond are not matched (maxUrange); clipped to max range
   double min_range_m = 0.0;      // readings <= this are invalid
+  // A no-return (>= max_range_m) clears free space in the output map up to
+  // this range only (0: never; the particle maps never see it). A reading
+  // beyond usable_range_m but below the max range is a real return and clears
+  // up to usable_range_m. Measured on Intel, seed 0 (free cells outside the
+  // walls, tests/e2e/dataset_accuracy_test.cpp): 1.0% at 0 and 2 m, 1.2% at
+  // 5 m, 5.7% at 10 m, 34.8% at 50 m (the max range); the same trajectory at
+  // every value. 5 m keeps the free space a short-range laser sees around it.
+  double no_return_free_range_m = 5.0;
 
   // --- update policy (GMapping's processScan) -----------------------------------
   double linear_update_m = 1.0;

@@ -1,6 +1,6 @@
 // ScanPoints / make_rays: the three beam classes (hit, no-return, invalid),
 // endpoints and free-check points in the laser frame, lskip thinning, and the
-// clipping of no-returns to min(usable_range, max_range).
+// clipping of no-returns to min(usable_range, max_range, no_return_free_range_m).
 #include "core/scan_points.h"
 
 #include <gtest/gtest.h>
@@ -153,14 +153,40 @@ TEST(ScanPointsTest, RaysClipNoReturnsToTheUsableRange) {
     EXPECT_DOUBLE_EQ(ranges[i], rays[i].range_m) << i;
     EXPECT_EQ(hits[i], rays[i].hit) << i;
   }
-  // usable 80 > max 10: no-returns are clipped to the max range instead.
-  const std::vector<Ray> far = make_rays(s, sensor_config(10.0, 80.0));
+  // usable 80 > max 10: no-returns are clipped to the max range instead
+  // (no_return_free_range_m above it).
+  SlamConfig wide = sensor_config(10.0, 80.0);
+  wide.no_return_free_range_m = 100.0;
+  const std::vector<Ray> far = make_rays(s, wide);
   ASSERT_EQ(5u, far.size());
   EXPECT_DOUBLE_EQ(10.0, far[0].range_m);
   EXPECT_FALSE(far[0].hit);
   EXPECT_DOUBLE_EQ(10.0, far[1].range_m);
   EXPECT_DOUBLE_EQ(6.0, far[2].range_m);  // 6 < 10 is a hit now
   EXPECT_TRUE(far[2].hit);
+}
+
+TEST(ScanPointsTest, NoReturnsClearFreeSpaceOnlyUpToTheirOwnRange) {
+  // max 10, usable 8: +inf and 10 are no-returns, 9 is a return beyond the
+  // usable range (free up to 8 m whatever no_return_free_range_m says), 2 a hit.
+  const LaserScan s = scan_of({kInf, 10.0f, 9.0f, 2.0f}, 0.0, 0.5);
+  SlamConfig c = sensor_config(10.0, 8.0);
+  c.no_return_free_range_m = 3.0;
+  const std::vector<Ray> rays = make_rays(s, c);
+  ASSERT_EQ(4u, rays.size());
+  const double ranges[] = {3.0, 3.0, 8.0, 2.0};
+  for (size_t i = 0; i < rays.size(); ++i) EXPECT_DOUBLE_EQ(ranges[i], rays[i].range_m) << i;
+  c.no_return_free_range_m = 20.0;  // above the usable range: the usable range
+  EXPECT_DOUBLE_EQ(8.0, make_rays(s, c)[0].range_m);
+  c.no_return_free_range_m = 0.0;  // never: the no-returns leave no ray
+  const std::vector<Ray> none = make_rays(s, c);
+  ASSERT_EQ(2u, none.size());
+  EXPECT_DOUBLE_EQ(8.0, none[0].range_m);
+  EXPECT_FALSE(none[0].hit);
+  EXPECT_TRUE(none[1].hit);
+  // The particle maps are not concerned: the same hits either way.
+  EXPECT_EQ(1u, make_scan_points(s, c).hits.size());
+  EXPECT_EQ(3u, make_scan_points(s, c).no_return);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -151,6 +152,19 @@ TEST(SlamConfigTest, BoundaryValuesAreValid) {
     const std::vector<std::string> errors = c.validate();
     EXPECT_TRUE(errors.empty()) << "case " << i << ": " << (errors.empty() ? "" : errors[0]);
   }
+}
+
+TEST(SlamConfigTest, TheGmappingPresetTurnsOffWhatGmappingDoesNotHave) {
+  SlamConfig c;
+  EXPECT_TRUE(c.loop_closure);
+  EXPECT_TRUE(c.tracking_guard);
+  EXPECT_EQ(5.0, c.no_return_free_range_m);
+  apply_preset("gmapping", c);
+  EXPECT_FALSE(c.loop_closure);
+  EXPECT_FALSE(c.tracking_guard);
+  EXPECT_EQ(0.0, c.no_return_free_range_m);  // GMapping skips readings beyond its max range
+  EXPECT_TRUE(c.validate().empty());
+  EXPECT_THROW(apply_preset("cartographer", c), std::invalid_argument);
 }
 
 }  // namespace
