@@ -81,8 +81,9 @@ struct SlamConfig {
   // Searched when the best climb scores below guard_score_ratio x the typical
   // score per beam, or the odometry turned at guard_turn_rate_rad_s or faster
   // (0: never for that alone; at 1 rad/s it moved tail particles on ACES and
-  // made seeds 0-4 worse, docs/LOOP-CLOSURE.md); a particle takes the guard's
-  // pose only if it beats its climb by guard_min_gain.
+  // made seeds 0-4 worse, docs/LOOP-CLOSURE.md); the filter is lost when the
+  // best search beats the best climb by guard_min_gain, and then a particle
+  // takes its search's pose if it beats its own climb by as much.
   bool tracking_guard = true;
   double guard_score_ratio = 0.5;
   double guard_turn_rate_rad_s = 0.0;
@@ -93,7 +94,11 @@ struct SlamConfig {
   double guard_linear_m = 0.5;
   double guard_angular_rad = 1.0;     // 57 deg
   double guard_max_range_m = 15.0;    // scan points beyond are not searched
-  double guard_min_gain = 0.1;
+  // Measured best search / best climb where the guard was due: 2.5 (MIT seed
+  // 8, a lost filter: the map breaks without it), 6-7 (the simulated 60 deg
+  // slips); 1.1 and 1.2 (Intel seeds 2, 3: a poor scan, moving the particles
+  // made the paths 0.0003-0.0006 m worse); 0.98 (MIT update 153, every seed).
+  double guard_min_gain = 0.5;
 
   // --- loop closure (LoopCloser: the back-end beside the filter) -------------------
   // At an update, the best particle's earlier nodes at least loop_min_travel_m of

@@ -129,11 +129,11 @@ TEST(TrackingGuardTest, DueWhenTheBestClimbFallsFarBelowTheTypicalScore) {
 }
 
 TEST(TrackingGuardTest, APoorScanThatTheSearchCannotBeatIsNotALostFilter) {
-  SlamConfig c;  // guard_min_gain 0.1
+  SlamConfig c;  // guard_min_gain 0.5
   const TrackingGuard guard(c);
-  EXPECT_FALSE(guard.lost(100.0, 109.0));  // people, glass: the search does no better
-  EXPECT_TRUE(guard.lost(100.0, 111.0));
-  EXPECT_FALSE(guard.take(100.0, 105.0));  // a particle whose climb was nearly as good keeps it
+  EXPECT_FALSE(guard.lost(100.0, 121.0));  // people, glass: the search does little better
+  EXPECT_TRUE(guard.lost(100.0, 151.0));
+  EXPECT_FALSE(guard.take(100.0, 149.0));  // a particle whose climb was nearly as good keeps it
   EXPECT_TRUE(guard.take(0.0, 1.0));
 }
 
