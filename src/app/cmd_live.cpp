@@ -1,7 +1,8 @@
 // rbpf-slam live --out DIR: map online from LCM laser (bot_core.planar_lidar_t)
 // and odometry (bot_core.pose_t), publishing as `map --publish` does. Runs
 // until SIGINT/SIGTERM, or --idle-exit seconds without a scan (counted from
-// the start until the first one), then writes the same files as `map`.
+// the start until the first one), then writes the same files as `map`; with
+// --save-every, also every that many seconds while it runs.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -29,8 +30,19 @@ struct LiveArgs {
   LiveInputOptions input;
   std::vector<double> laser_offset;
   double idle_exit_s = 0.0;
+  double save_every_s = 0.0;
   bool no_publish = false;
 };
+
+// What the input counted, for summary.json's "scans".
+nlohmann::json source_summary(const LiveInputStats& s) {
+  return {{"read", s.laser_messages},
+          {"dropped_busy", s.dropped},
+          {"without_odometry", s.without_odometry},
+          {"odometry_messages", s.odometry_messages},
+          {"rejected_messages", s.rejected},
+          {"lost_out_of_memory", s.out_of_memory}};
+}
 
 NodeCounters counters_of(const LiveInputStats& s) {
   NodeCounters c;
@@ -90,6 +102,7 @@ void run_live(LiveArgs a) {
     if (input.next(scan, 0.1)) {
       if (!session.process(scan, counters_of(input.stats()))) break;  // out of memory: see finish()
       last_scan = std::chrono::steady_clock::now();
+      if (session.save_due(a.save_every_s)) session.save(a.out_dir, source_summary(input.stats()));
     } else if (a.idle_exit_s > 0 &&
                std::chrono::duration<double>(std::chrono::steady_clock::now() - last_scan).count() > a.idle_exit_s) {
       break;
@@ -101,13 +114,7 @@ void run_live(LiveArgs a) {
     }
   }
   const LiveInputStats s = input.stats();
-  const nlohmann::json scans = {{"read", s.laser_messages},
-                                {"dropped_busy", s.dropped},
-                                {"without_odometry", s.without_odometry},
-                                {"odometry_messages", s.odometry_messages},
-                                {"rejected_messages", s.rejected},
-                                {"lost_out_of_memory", s.out_of_memory}};
-  session.finish(a.out_dir, scans, counters_of(s));
+  session.finish(a.out_dir, source_summary(s), counters_of(s));
   if (!a.slam.quiet) {
     std::printf("%lld laser messages, %lld dropped while busy, %lld rejected\n",
                 static_cast<long long>(s.laser_messages), static_cast<long long>(s.dropped),
@@ -121,7 +128,8 @@ void run_live(LiveArgs a) {
 void add_live_command(CLI::App& app) {
   auto args = std::make_shared<LiveArgs>();
   CLI::App* cmd = app.add_subcommand("live", "map online from LCM laser and odometry");
-  cmd->add_option("--out", args->out_dir, "output directory, written at the end")->required();
+  cmd->add_option("--out", args->out_dir, "output directory, written at the end (and with --save-every)")->required();
+  add_save_every_option(cmd, args->save_every_s);
   add_slam_options(cmd, args->slam);
   cmd->add_option("--laser-channel", args->input.laser_channel, "bot_core.planar_lidar_t channel")
       ->capture_default_str();

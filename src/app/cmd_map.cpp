@@ -20,7 +20,16 @@ struct MapArgs {
   SlamOptions slam;
   PublishOptions publish_options;
   bool strict = false, publish = false, realtime = false;
+  double save_every_s = 0.0;
 };
+
+// What the reader counted, for summary.json's "scans".
+nlohmann::json source_summary(const CarmenReaderStats& rs) {
+  nlohmann::json scans = {{"read", rs.laser_scans}, {"skipped_lines", rs.malformed},
+                          {"ignored_lines", rs.ignored}, {"odometry_lines", rs.odometry}};
+  if (!rs.stream_error.empty()) scans["stream_error"] = rs.stream_error;
+  return scans;
+}
 
 void run_map(const MapArgs& a) {
   const SlamConfig config = build_config(a.slam);
@@ -57,6 +66,7 @@ void run_map(const MapArgs& a) {
     counters.scans_received = static_cast<int64_t>(reader.stats().laser_scans);
     counters.messages_rejected = static_cast<int64_t>(reader.stats().malformed);
     if (!session.process(scan, counters)) break;  // out of memory: finish() writes what there is
+    if (session.save_due(a.save_every_s)) session.save(a.out_dir, source_summary(reader.stats()));
     progress.update(reader.progress(), session.filter().stats().scans, session.filter().stats().updates);
   }
   progress.finish();
@@ -64,9 +74,7 @@ void run_map(const MapArgs& a) {
   if (!rs.stream_error.empty())
     std::fprintf(stderr, "warning: %s; mapped the %zu scans read before it\n", rs.stream_error.c_str(),
                  rs.laser_scans);
-  nlohmann::json scans = {{"read", rs.laser_scans}, {"skipped_lines", rs.malformed},
-                          {"ignored_lines", rs.ignored}, {"odometry_lines", rs.odometry}};
-  if (!rs.stream_error.empty()) scans["stream_error"] = rs.stream_error;
+  const nlohmann::json scans = source_summary(rs);
   NodeCounters counters;
   counters.scans_received = static_cast<int64_t>(rs.laser_scans);
   counters.messages_rejected = static_cast<int64_t>(rs.malformed);
@@ -84,6 +92,7 @@ void add_map_command(CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "output directory")->required();
   add_slam_options(cmd, args->slam);
   cmd->add_flag("--strict", args->strict, "stop at the first malformed log line");
+  add_save_every_option(cmd, args->save_every_s);
   cmd->add_flag("--publish", args->publish, "stream map, pose, particles and status over LCM");
   cmd->add_flag("--realtime", args->realtime, "with --publish: play the log at its own pace")
       ->needs("--publish");

@@ -177,8 +177,57 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
   // null, or where the run stopped for want of memory (the outputs end there).
   j["out_of_memory"] = out_of_memory_.empty() ? nlohmann::json() : nlohmann::json(out_of_memory_);
   j["map_written"] = map_written_;  // false: rendering it ran out of memory
+  // Which save this set of files is: periodic ones (--save-every) are not final.
+  j["save"] = {{"count", saves_}, {"final", final_}, {"at_scan", pipeline_.filter().stats().scans}};
   j["config"] = config_to_json(config_);
   return j;
+}
+
+void MappingSession::write_outputs(const std::string& out_dir, const nlohmann::json& source_summary) {
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path dir(out_dir);
+  ++saves_;
+  // Every file goes through io_detail::write_whole_file (write_trajectory and
+  // write_map too): written whole, synced and renamed into place, so the
+  // folder never holds a truncated file. summary.json goes last: it names the
+  // save the others belong to.
+  write_trajectory((dir / "trajectory.txt").string(), pipeline_.filter().best_trajectory());
+  // Rendering makes the run's largest allocations: if it runs out of memory,
+  // summary.json is still written, and the error says what was.
+  map_written_ = true;
+  try {
+    last_map_ = pipeline_.filter().best_map();
+    write_map(out_dir, "map", last_map_);
+  } catch (const std::bad_alloc&) {
+    map_written_ = false;  // the map files are the previous save's, if any
+    last_map_ = MapImage{};
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  // The log path and the reader's messages may be any bytes, not UTF-8
+  // (a Latin-1 file name): dump() replaces invalid sequences with U+FFFD.
+  const std::string summary =
+      summary_json(source_summary, wall_s).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  io_detail::write_whole_file((dir / "summary.json").string(), summary + "\n");
+  last_save_ = std::chrono::steady_clock::now();
+}
+
+bool MappingSession::save_due(double every_s) const {
+  return every_s > 0.0 && pipeline_.filter().stats().scans > 0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_save_).count() >= every_s;
+}
+
+bool MappingSession::save(const std::string& out_dir, const nlohmann::json& source_summary) {
+  try {
+    write_outputs(out_dir, source_summary);
+    last_map_ = MapImage{};  // kept only for the final publish
+    return true;
+  } catch (const std::exception& e) {
+    // A periodic save that fails (disk full, out of memory) must not end the
+    // run: the next one, or the final one, tries again.
+    last_save_ = std::chrono::steady_clock::now();
+    std::fprintf(stderr, "warning: periodic save to %s failed: %s; mapping goes on\n", out_dir.c_str(), e.what());
+    return false;
+  }
 }
 
 void MappingSession::finish(const std::string& out_dir, const nlohmann::json& source_summary,
@@ -215,28 +264,16 @@ void MappingSession::finish(const std::string& out_dir, const nlohmann::json& so
                  "max_odometry_jump_m = %g m, each taken as a discontinuity (no motion); if the "
                  "robot moves that far between scans, raise max_odometry_jump_m\n",
                  fs.odometry_jumps, fs.scans, config_.max_odometry_jump_m);
-  std::filesystem::create_directories(out_dir);
-  const std::filesystem::path dir(out_dir);
-  write_trajectory((dir / "trajectory.txt").string(), pipeline_.filter().best_trajectory());
-  // Rendering makes the run's largest allocations: if it runs out of memory,
-  // summary.json is still written, and the error says what was.
-  MapImage map;
-  map_written_ = true;
-  try {
-    map = pipeline_.filter().best_map();
-    write_map(out_dir, "map", map);
-    if (publisher_) publisher_->finish(pipeline_.filter(), map, with_rss(counters));
-  } catch (const std::bad_alloc&) {
-    map_written_ = false;  // map files may be missing or partly written
+  final_ = true;
+  write_outputs(out_dir, source_summary);
+  if (publisher_ && map_written_) {
+    try {
+      publisher_->finish(pipeline_.filter(), last_map_, with_rss(counters));
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr, "warning: out of memory publishing the final map; the files are written\n");
+    }
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  // Every file here goes through io_detail::write_whole_file (write_trajectory
-  // and write_map too), which checks the write and the close.
-  // The log path and the reader's messages may be any bytes, not UTF-8
-  // (a Latin-1 file name): dump() replaces invalid sequences with U+FFFD.
-  const std::string summary =
-      summary_json(source_summary, wall_s).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  io_detail::write_whole_file((dir / "summary.json").string(), summary + "\n");
+  last_map_ = MapImage{};
   if (!map_written_) {
     char need[64];
     std::snprintf(need, sizeof need, "about %.0f MiB", static_cast<double>(pipeline_.filter().map_reserve_bytes()) / 1048576.0);

@@ -49,12 +49,24 @@ class MappingSession {
   // "map_written": false).
   void finish(const std::string& out_dir, const nlohmann::json& source_summary, NodeCounters counters = {});
 
+  // Periodic saves (--save-every): whether `every_s` seconds have passed since
+  // the session began or last saved (never for every_s <= 0 or before a scan),
+  // and the save itself: the same files as finish(), each written atomically
+  // (io_detail::write_whole_file), summary.json last with "save": {"count",
+  // "final": false}. After kill -9 or a power cut the folder holds the last
+  // save's files, none truncated. A failed save is a warning, not an error:
+  // returns false and the run goes on.
+  bool save_due(double every_s) const;
+  bool save(const std::string& out_dir, const nlohmann::json& source_summary);
+
   // Prints the filter's totals and the files finish() wrote, to stdout.
   void print_outcome(const std::string& out_dir) const;
 
  private:
   void process_scan(const LaserScan& scan, const NodeCounters& counters);
   nlohmann::json summary_json(const nlohmann::json& source_summary, double wall_s) const;
+  // Writes the outputs (the map when it can be rendered); throws on a failed write.
+  void write_outputs(const std::string& out_dir, const nlohmann::json& source_summary);
   NodeCounters with_rss(NodeCounters counters) const;
 
   SlamConfig config_;
@@ -68,6 +80,10 @@ class MappingSession {
   static constexpr size_t kOutOfMemoryTextBytes = 128;
   std::string out_of_memory_;  // capacity reserved up front
   bool map_written_ = false;
+  size_t saves_ = 0;
+  bool final_ = false;
+  std::chrono::steady_clock::time_point last_save_ = start_;
+  MapImage last_map_;  // the map the last write rendered, for the final publish
 };
 
 }  // namespace rbpf

@@ -1,6 +1,7 @@
 #include "app/slam_options.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -60,6 +61,20 @@ CLI::Validator at_least_one() {
         return "";
       },
       "INT>=1");
+}
+
+void add_save_every_option(CLI::App* cmd, double& save_every_s) {
+  cmd->add_option("--save-every", save_every_s,
+                  "also write the outputs every SECONDS while running, each file atomically (0: only at the end)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0.0 || v > 1e6)
+              return "must be a number of seconds in [0, 1e6], got " + text;
+            return {};
+          },
+          "SECONDS"));
 }
 
 void add_publish_options(CLI::App* cmd, PublishOptions& o) {

@@ -28,6 +28,10 @@ void add_slam_options(CLI::App* cmd, SlamOptions& options);
 // >= 1, else "--OPTION: must be an integer >= 1, got TEXT".
 CLI::Validator at_least_one();
 
+// --save-every SECONDS (map and live): write the outputs every that many
+// seconds while running, atomically (0, the default: only at the end).
+void add_save_every_option(CLI::App* cmd, double& save_every_s);
+
 // --lcm-url, --channel-prefix, --map-every, --keyframe-every, --max-particles-sent.
 void add_publish_options(CLI::App* cmd, PublishOptions& options);
 
