@@ -5,8 +5,16 @@
 #   share/rbpf-slam/board/*.json    found by `rbpf-slam map --board NAME`
 #                                   through <exe>/../share/rbpf-slam/board
 #   share/doc/rbpf-slam/            README.md, docs/BOARDS.md
+#   lib/systemd/system/rbpf-slam.service   `live` as a service (board/service/)
+#   /etc/rbpf-slam/live.conf, params.json  its settings (conffiles: an upgrade
+#                                          keeps the user's)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/board/ DESTINATION share/rbpf-slam/board
-        FILES_MATCHING PATTERN "*.json")
+        FILES_MATCHING PATTERN "*.json" PATTERN "service" EXCLUDE)
+install(FILES ${PROJECT_SOURCE_DIR}/board/service/rbpf-slam.service DESTINATION lib/systemd/system)
+install(FILES ${PROJECT_SOURCE_DIR}/board/service/live.conf ${PROJECT_SOURCE_DIR}/board/service/params.json
+        DESTINATION /etc/rbpf-slam)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/deb-control/conffiles
+     "/etc/rbpf-slam/live.conf\n/etc/rbpf-slam/params.json\n")
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/BOARDS.md
         DESTINATION share/doc/rbpf-slam)
 
@@ -45,4 +53,5 @@ if(RBPF_OPENMP)
   string(APPEND _rbpf_depends ", libgomp1")
 endif()
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "${_rbpf_depends}")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_CURRENT_BINARY_DIR}/deb-control/conffiles)
 include(CPack)

@@ -34,6 +34,9 @@ set_tests_properties(cli_input_test PROPERTIES LABELS e2e)
 add_test(NAME save_every_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/save_every_test.sh ${cli_binary})
 set_tests_properties(save_every_test PROPERTIES LABELS e2e)
+add_test(NAME service_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/service_test.sh ${cli_binary} ${PROJECT_SOURCE_DIR})
+set_tests_properties(service_test PROPERTIES LABELS "e2e;network")
 add_test(NAME particle_spread_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/particle_spread_test.sh ${cli_binary} ${spread_binary})
 set_tests_properties(particle_spread_test PROPERTIES LABELS e2e)
