@@ -23,12 +23,11 @@ struct SlamConfig {
   double usable_range_m = 80.0;  // readings beyond are not matched (maxUrange); clipped to max range
   double min_range_m = 0.0;      // readings <= this are invalid
   // A no-return (>= max_range_m) clears free space in the output map up to
-  // this range only (0: never; the particle maps never see it). A reading
-  // beyond usable_range_m but below the max range is a real return and clears
-  // up to usable_range_m. Measured on Intel, seed 0 (free cells outside the
-  // walls, tests/e2e/dataset_accuracy_test.cpp): 1.0% at 0 and 2 m, 1.2% at
-  // 5 m, 5.7% at 10 m, 34.8% at 50 m (the max range); the same trajectory at
-  // every value. 5 m keeps the free space a short-range laser sees around it.
+  // this range only (0: never; the particle maps never see it): cleared to
+  // the max range, no-returns through doors and windows spray a third of
+  // Intel's free cells outside the building (docs/MAPS.md). A reading beyond
+  // usable_range_m but below the max range is a real return and clears up to
+  // usable_range_m.
   double no_return_free_range_m = 5.0;
 
   // --- update policy (GMapping's processScan) -----------------------------------
@@ -80,8 +79,8 @@ struct SlamConfig {
   // --- local guard (TrackingGuard: a correlative search where the climb is lost) ----
   // Searched when the best climb scores below guard_score_ratio x the typical
   // score per beam, or the odometry turned at guard_turn_rate_rad_s or faster
-  // (0: never for that alone; at 1 rad/s it moved tail particles on ACES and
-  // made seeds 0-4 worse, docs/LOOP-CLOSURE.md); the filter is lost when the
+  // (0: never for that alone; at 1 rad/s it moved tail particles and made
+  // ACES worse, docs/LOOP-CLOSURE.md); the filter is lost when the
   // best search beats the best climb by guard_min_gain, and then a particle
   // takes its search's pose if it beats its own climb by as much.
   bool tracking_guard = true;
@@ -89,15 +88,12 @@ struct SlamConfig {
   double guard_turn_rate_rad_s = 0.0;
   // The window: ± this in x and y around the odometry prediction, ± this in θ.
   // Odometry that under-reports a turn does not trigger the angular update, so
-  // a whole loss can land in one update: 55 deg and 0.35 m in the simulated
-  // 60 deg loss of tests/e2e/loop_closure_test.cpp (±20 deg found nothing there).
+  // a whole slip can land in one update (docs/LOOP-CLOSURE.md, section 7).
   double guard_linear_m = 0.5;
   double guard_angular_rad = 1.0;     // 57 deg
   double guard_max_range_m = 15.0;    // scan points beyond are not searched
-  // Measured best search / best climb where the guard was due: 2.5 (MIT seed
-  // 8, a lost filter: the map breaks without it), 6-7 (the simulated 60 deg
-  // slips); 1.1 and 1.2 (Intel seeds 2, 3: a poor scan, moving the particles
-  // made the paths 0.0003-0.0006 m worse); 0.98 (MIT update 153, every seed).
+  // A lost filter's search beats its climbs several times over; a poor scan's
+  // by a few percent (the ratios measured: docs/LOOP-CLOSURE.md, section 7).
   double guard_min_gain = 0.5;
 
   // --- loop closure (LoopCloser: the back-end beside the filter) -------------------

@@ -13,6 +13,11 @@
 
 namespace rbpf {
 
+// zlib's level for the IDAT stream: 6 takes a fifth of level 9's time for
+// 2-20% more bytes (docs/MAPS.md), which counts on a board saving every few
+// seconds (--save-every). The pixels are the same at any level.
+constexpr int kPngZlibLevel = 6;
+
 namespace {
 
 void put_u32(std::vector<uint8_t>& out, uint32_t v) {
@@ -49,7 +54,7 @@ void write_png_gray8(const std::string& path, int width, int height, const uint8
   }
   uLongf packed_size = compressBound(static_cast<uLong>(raw.size()));
   std::vector<uint8_t> packed(packed_size);
-  if (compress2(packed.data(), &packed_size, raw.data(), static_cast<uLong>(raw.size()), Z_BEST_COMPRESSION) != Z_OK)
+  if (compress2(packed.data(), &packed_size, raw.data(), static_cast<uLong>(raw.size()), kPngZlibLevel) != Z_OK)
     throw std::runtime_error("cannot write " + path + ": zlib compression failed");
 
   uint8_t ihdr[13];
