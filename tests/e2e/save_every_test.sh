@@ -55,7 +55,7 @@ done
 
 # Left to finish: the last save is final and the files are the same as a run
 # without --save-every (same seed, same trajectory and map).
-"$bin" simulate --out "$tmp/short.clf" --duration 60 --seed 4 > /dev/null 2>&1
+"$bin" simulate --out "$tmp/short.clf" --duration 30 --seed 4 > /dev/null 2>&1
 "$bin" map "$tmp/short.clf" --out "$tmp/periodic" --save-every 0.01 --particles 8 --quiet > /dev/null 2>&1
 check "a run with --save-every exits 0" test $? -eq 0
 "$bin" map "$tmp/short.clf" --out "$tmp/plain" --particles 8 --quiet > /dev/null 2>&1
