@@ -63,6 +63,11 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 dpkg-deb -x "$deb" "$scratch/root"
 test -f "$scratch/root/usr/share/rbpf-slam/board/odroid-x2.json"
+# The service and its settings (docs/BOARDS.md), the settings as conffiles.
+dpkg-deb -c "$deb" | grep -E "lib/systemd/system/rbpf-slam.service|etc/rbpf-slam/(live.conf|params.json)"
+test -f "$scratch/root/usr/lib/systemd/system/rbpf-slam.service"
+test -f "$scratch/root/etc/rbpf-slam/live.conf"
+dpkg-deb -I "$deb" conffiles | grep -qx /etc/rbpf-slam/live.conf
 run=("${emulator[@]}" "$scratch/root/usr/bin/rbpf-slam")
 "${run[@]}" simulate --out "$scratch/sim/office.clf" --duration 60 > /dev/null
 "${run[@]}" map "$scratch/sim/office.clf" --out "$scratch/map" --particles 8 --seed 1
