@@ -10,17 +10,12 @@
 // and returns x_{t-1} ⊕ δ̃.
 #pragma once
 
+#include "core/motion_noise.h"
 #include "core/pose.h"
 #include "core/random_stream.h"
 
 namespace rbpf {
 
-struct MotionNoise {
-  double srr = 0.1;
-  double srt = 0.2;
-  double str = 0.1;
-  double stt = 0.2;
-};
 
 // The standard deviations of a sample's noise (the formula above).
 struct MotionSigma {

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "core/grid_map.h"
+#include "core/proposal_params.h"
 #include "core/pose.h"
 #include "core/random_stream.h"
 #include "core/scan_matcher.h"
@@ -21,12 +22,6 @@
 
 namespace rbpf {
 
-struct ProposalParams {
-  double linear_range_m = 0.01;   // GMapping llsamplerange
-  double linear_step_m = 0.01;    // llsamplestep
-  double angular_range_rad = 0.005;  // lasamplerange
-  double angular_step_rad = 0.005;   // lasamplestep
-};
 
 struct MotionPrior {
   Pose2 mean;              // x_{t-1} ⊕ u_t

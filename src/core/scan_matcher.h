@@ -31,19 +31,11 @@
 #include "core/grid_map.h"
 #include "core/pose.h"
 #include "core/scan_points.h"
+#include "core/scan_matcher_params.h"
 #include "core/slam_config.h"
 
 namespace rbpf {
 
-struct ScanMatcherParams {
-  double sigma = 0.05;
-  double lsigma = 0.075;
-  int kernel_size = 1;
-  double lstep_m = 0.05;
-  double astep_rad = 0.05;
-  int iterations = 5;
-  bool free_cell_check = false;
-};
 
 // The matcher's fields of a SlamConfig.
 ScanMatcherParams scan_matcher_params(const SlamConfig& config);

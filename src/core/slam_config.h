@@ -1,6 +1,9 @@
 // SlamConfig: every parameter of the filter, with GMapping's ROS defaults.
 //
-// One struct, defaults in-class. Sources override it in one direction only:
+// One struct, defaults in-class; those of the motion noise, the scan matcher
+// and the proposal's grid are taken from their modules' parameter structs
+// (motion_noise.h, scan_matcher_params.h, proposal_params.h), which hold the
+// only copy. Sources override it in one direction only:
 // defaults <- config file <- board profile <- command line. validate() is
 // called once, before the filter is built; the filter trusts it afterwards.
 #pragma once
@@ -8,6 +11,10 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "core/motion_noise.h"
+#include "core/proposal_params.h"
+#include "core/scan_matcher_params.h"
 
 namespace rbpf {
 
@@ -37,25 +44,25 @@ struct SlamConfig {
   double max_odometry_jump_m = 5.0; // a larger step between scans is a discontinuity
 
   // --- odometry motion model p(x_t | x_{t-1}, u_t) -----------------------------
-  double srr = 0.1;  // translation noise from translation
-  double srt = 0.2;  // rotation noise from translation
-  double str = 0.1;  // translation noise from rotation
-  double stt = 0.2;  // rotation noise from rotation
+  double srr = MotionNoise{}.srr;  // translation noise from translation
+  double srt = MotionNoise{}.srt;  // rotation noise from translation
+  double str = MotionNoise{}.str;  // translation noise from rotation
+  double stt = MotionNoise{}.stt;  // rotation noise from rotation
   // true: draw motion noise at every scan (GMapping); false: once per update,
   // for the whole odometry increment since the last one (the paper's u_{t-1}).
   bool sample_every_scan = true;
 
   // --- scan matcher (the proposal's mode search) ---------------------------------
-  double sigma = 0.05;          // endpoint match: score += exp(-d^2 / sigma)
-  int kernel_size = 1;          // search window around each endpoint, in cells
-  double lstep_m = 0.05;        // initial linear step of the hill climber
-  double astep_rad = 0.05;      // initial angular step
-  int iterations = 5;           // step halvings
-  double lsigma = 0.075;        // beam likelihood: log p(z|x) += -d^2 / lsigma
+  double sigma = ScanMatcherParams{}.sigma;  // endpoint match: score += exp(-d^2 / sigma)
+  int kernel_size = ScanMatcherParams{}.kernel_size;  // search window around each endpoint, in cells
+  double lstep_m = ScanMatcherParams{}.lstep_m;  // initial linear step of the hill climber
+  double astep_rad = ScanMatcherParams{}.astep_rad;  // initial angular step
+  int iterations = ScanMatcherParams{}.iterations;  // step halvings
+  double lsigma = ScanMatcherParams{}.lsigma;  // beam likelihood: log p(z|x) += -d^2 / lsigma
   double ogain = 3.0;           // likelihood smoothing: w = exp(l / (ogain * N))
   int lskip = 0;                // use every (lskip+1)-th beam
   double minimum_score = 0.0;   // below: keep the odometry pose
-  bool free_cell_check = false; // match only cells with free space in front (see ScanMatcher)
+  bool free_cell_check = ScanMatcherParams{}.free_cell_check;  // match only cells with free space in front (see ScanMatcher)
   // Also climb from the particle's odometry prediction x_{t-1} ⊕ u_t (its pose
   // at its last update moved by the odometry since, without the sampled noise)
   // and keep the higher score (ScanMatcher::match_best_of). Twice the matching
@@ -64,10 +71,10 @@ struct SlamConfig {
 
   // --- improved proposal: sample around the mode, draw from N(μ, Σ) ------------
   bool improved_proposal = false;
-  double llsamplerange = 0.01;    // ± linear sampling range [m]
-  double llsamplestep = 0.01;     // linear sampling step [m]
-  double lasamplerange = 0.005;   // ± angular sampling range [rad]
-  double lasamplestep = 0.005;    // angular sampling step [rad]
+  double llsamplerange = ProposalParams{}.linear_range_m;  // ± linear sampling range [m]
+  double llsamplestep = ProposalParams{}.linear_step_m;  // linear sampling step [m]
+  double lasamplerange = ProposalParams{}.angular_range_rad;  // ± angular sampling range [rad]
+  double lasamplestep = ProposalParams{}.angular_step_rad;  // angular sampling step [rad]
 
   // --- resampling ------------------------------------------------------------------
   double resample_threshold = 0.5;  // resample when Neff < threshold * N
