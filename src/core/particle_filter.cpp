@@ -229,10 +229,10 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points, double turn_rate_
     });
     double best_searched = 0.0;
     for (const MatchResult& m : searched) best_searched = std::max(best_searched, m.score);
-    guard_lost = guard_.lost(best_score, best_searched);
+    guard_lost = guard_.beats(best_score, best_searched);
     for (size_t i = 0; i < outcomes.size(); ++i) {
       Outcome& o = outcomes[i];
-      if (guard_lost && guard_.take(o.match.score, searched[i].score)) {
+      if (guard_lost && guard_.beats(o.match.score, searched[i].score)) {
         o.guarded = true;
         o.match = searched[i];
       }

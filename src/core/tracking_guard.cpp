@@ -88,11 +88,7 @@ MatchResult TrackingGuard::search(const ScanMatcher& matcher, const GridMap& map
   return matcher.match(map, m.pose, scan);
 }
 
-bool TrackingGuard::lost(double best_climb_score, double best_search_score) const {
-  return best_search_score > (1.0 + min_gain_) * best_climb_score;
-}
-
-bool TrackingGuard::take(double climb_score, double search_score) const {
+bool TrackingGuard::beats(double climb_score, double search_score) const {
   return search_score > (1.0 + min_gain_) * climb_score;
 }
 

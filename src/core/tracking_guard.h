@@ -55,11 +55,10 @@ class TrackingGuard {
   MatchResult search(const ScanMatcher& matcher, const GridMap& map, const Pose2& prediction,
                      const ScanPoints& scan) const;
 
-  // Whether the searches of an update found the filter lost: the best of them
-  // beats the best climb by the gain.
-  bool lost(double best_climb_score, double best_search_score) const;
-  // Whether a particle of a lost filter takes its search's pose over its climb's.
-  bool take(double climb_score, double search_score) const;
+  // Whether `search_score` beats `climb_score` by the gain: for the update's
+  // best search against its best climb, whether the filter is lost; then for
+  // each particle, whether it takes its search's pose over its climb's.
+  bool beats(double climb_score, double search_score) const;
 
   // After an update: the best particle's score fraction joins the typical one
   // (an exponential mean over about the last 20 updates).

@@ -64,8 +64,8 @@ TEST(TrackingGuardTest, FindsThePoseFromTheWindowsCornersWhereTheClimbIsLost) {
     EXPECT_NEAR(room.truth.y, found.pose.y, 0.01);
     EXPECT_NEAR(0.0, normalize_angle(found.pose.theta - room.truth.theta), 0.2 * kDeg);
     EXPECT_GT(found.score, 0.95 * static_cast<double>(room.scan.matched.size()));
-    EXPECT_TRUE(guard.lost(climb.score, found.score));
-    EXPECT_TRUE(guard.take(climb.score, found.score));
+    EXPECT_TRUE(guard.beats(climb.score, found.score));
+    EXPECT_TRUE(guard.beats(climb.score, found.score));
   }
 }
 
@@ -90,7 +90,7 @@ TEST(TrackingGuardTest, ARightClimbIsNotMoved) {
   const MatchResult climb = matcher.match(room.map, prediction, room.scan);
   const MatchResult found = guard.search(matcher, room.map, prediction, room.scan);
   EXPECT_NEAR(found.score, climb.score, 0.01 * climb.score);
-  EXPECT_FALSE(guard.lost(climb.score, found.score));
+  EXPECT_FALSE(guard.beats(climb.score, found.score));
 }
 
 TEST(TrackingGuardTest, AnEmptyMapIsNoMatch) {
@@ -103,7 +103,7 @@ TEST(TrackingGuardTest, AnEmptyMapIsNoMatch) {
   EXPECT_EQ(0.0, found.score);
   EXPECT_EQ(prediction.x, found.pose.x);
   EXPECT_EQ(prediction.theta, found.pose.theta);
-  EXPECT_FALSE(guard.lost(10.0, found.score));
+  EXPECT_FALSE(guard.beats(10.0, found.score));
 }
 
 TEST(TrackingGuardTest, DueWhenTheBestClimbFallsFarBelowTheTypicalScore) {
@@ -131,10 +131,10 @@ TEST(TrackingGuardTest, DueWhenTheBestClimbFallsFarBelowTheTypicalScore) {
 TEST(TrackingGuardTest, APoorScanThatTheSearchCannotBeatIsNotALostFilter) {
   SlamConfig c;  // guard_min_gain 0.5
   const TrackingGuard guard(c);
-  EXPECT_FALSE(guard.lost(100.0, 121.0));  // people, glass: the search does little better
-  EXPECT_TRUE(guard.lost(100.0, 151.0));
-  EXPECT_FALSE(guard.take(100.0, 149.0));  // a particle whose climb was nearly as good keeps it
-  EXPECT_TRUE(guard.take(0.0, 1.0));
+  EXPECT_FALSE(guard.beats(100.0, 121.0));  // people, glass: the search does little better
+  EXPECT_TRUE(guard.beats(100.0, 151.0));
+  EXPECT_FALSE(guard.beats(100.0, 149.0));  // a particle whose climb was nearly as good keeps it
+  EXPECT_TRUE(guard.beats(0.0, 1.0));
 }
 
 TEST(TrackingGuardTest, ScoreFractionIsPerMatchedBeam) {
