@@ -104,6 +104,15 @@ void add_simulate_command(CLI::App& app) {
                   "turns at most 0.6 rad/s)")
       ->type_name("RAD_PER_S")
       ->capture_default_str();
+  cmd->add_option("--odom-rate", o.odom_rate_hz,
+                  "also write the odometry as its own stream of ODOM lines at this rate, exact times "
+                  "(0: none; e.g. 50)")
+      ->type_name("HZ")
+      ->capture_default_str();
+  cmd->add_option("--odom-phase", o.odom_phase_s,
+                  "time of the ODOM lines after a whole number of periods from the first scan, in [0, 1 / HZ)")
+      ->type_name("S")
+      ->capture_default_str();
   cmd->callback([args] { run_simulate(*args); });
 }
 

@@ -17,6 +17,9 @@ add_library(rbpf_core STATIC
   pose_graph.cpp
   correlative_matcher.cpp
   tracking_guard.cpp
+  odometry_buffer.cpp
+  time_offset_fit.cpp
+  corrected_odometry.cpp
   loop_closer.cpp
   slam_pipeline.cpp
 )

@@ -52,4 +52,11 @@ inline Pose2 between(const Pose2& a, const Pose2& b) {
   return {c * dx + s * dy, -s * dx + c * dy, normalize_angle(b.theta - a.theta)};
 }
 
+// The pose a fraction f of the way from a to b (f outside [0, 1]
+// extrapolates): x, y linearly, the heading along the shorter arc.
+inline Pose2 interpolate_pose(const Pose2& a, const Pose2& b, double f) {
+  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y),
+          normalize_angle(a.theta + f * normalize_angle(b.theta - a.theta))};
+}
+
 }  // namespace rbpf

@@ -25,6 +25,7 @@ bool CarmenReader::next_scan(LaserScan& scan) {
       case CarmenLineKind::Odometry:
         ++stats_.odometry;
         last_odometry_ = odom;
+        if (options_.on_odometry) options_.on_odometry(odom);
         break;
       case CarmenLineKind::Ignored:
         ++stats_.ignored;

@@ -30,6 +30,8 @@ struct CarmenReaderOptions {
   bool strict = false;
   // Called once per malformed line with "PATH:LINE: message" (may be empty).
   std::function<void(const std::string&)> on_warning;
+  // Called with every ODOM line, in file order, as next_scan() reads past it.
+  std::function<void(const OdometryRecord&)> on_odometry;
 };
 
 struct CarmenReaderStats {

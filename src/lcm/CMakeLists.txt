@@ -80,6 +80,7 @@ add_library(rbpf_lcm STATIC
   input_decoder.cpp
   slam_publisher.cpp
   live_input.cpp
+  robot_pose_publisher.cpp
 )
 target_include_directories(rbpf_lcm PUBLIC ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)

@@ -1,6 +1,7 @@
 #include "lcm/live_input.h"
 
 #include <chrono>
+#include <cmath>
 #include <new>
 #include <stdexcept>
 
@@ -8,8 +9,23 @@
 
 namespace rbpf {
 
+namespace {
+
+// Scans waiting for odometry: at 40 Hz and the default 0.2 s wait, 8. This
+// bounds a laser whose odometry stopped.
+constexpr size_t kMaxWaitingScans = 64;
+
+}  // namespace
+
 LiveInput::LiveInput(const LiveInputOptions& options)
-    : options_(options), lcm_(std::make_unique<lcm::LCM>(options.lcm_url)) {
+    : options_(options),
+      lcm_(std::make_unique<lcm::LCM>(options.lcm_url)),
+      odometry_(options.odometry),
+      fit_(options.time_offset_fit) {
+  if (!std::isfinite(options_.laser_time_offset_s) || std::fabs(options_.laser_time_offset_s) > 10.0)
+    throw std::invalid_argument("LiveInput: laser_time_offset_s must be finite and within 10 s");
+  if (!std::isfinite(options_.odometry_wait_s) || options_.odometry_wait_s < 0 || options_.odometry_wait_s > 10.0)
+    throw std::invalid_argument("LiveInput: odometry_wait_s must be in [0, 10] s");
   if (!lcm_->good())
     throw std::runtime_error("LCM cannot start on '" +
                              (options.lcm_url.empty() ? std::string("the default URL") : options.lcm_url) + "'");
@@ -26,9 +42,12 @@ LiveInput::~LiveInput() {
 
 void LiveInput::receive_loop() {
   while (!stop_) {
-    if (lcm_->handleTimeout(100) < 0) {  // the provider failed (or a file:// log ended)
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // 20 ms: how late a scan whose wait ran out is paired (or dropped) at most.
+    if (lcm_->handleTimeout(20) < 0) {  // the provider failed (or a file:// log ended)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!waiting_.empty()) pair_waiting(std::chrono::steady_clock::now());
   }
 }
 
@@ -61,11 +80,64 @@ void LiveInput::on_laser(const lcm::ReceiveBuffer* rbuf, const std::string& chan
 void LiveInput::handle_odometry(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   OdometryMessage m;
   const std::string why = decode_pose(rbuf->data, rbuf->data_size, m);
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!why.empty()) return reject(channel, why);
-  ++stats_.odometry_messages;
-  odometry_ = m;
-  have_odometry_ = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!why.empty()) return reject(channel, why);
+    ++stats_.odometry_messages;
+    if (odometry_.insert(seconds_of(m.utime), m.pose) == OdometryInsert::kBackwards) return;
+    pair_waiting(std::chrono::steady_clock::now());
+    fit_.evaluate(odometry_);
+  }
+  if (options_.on_odometry) options_.on_odometry(m);
+}
+
+void LiveInput::enqueue(LaserScan&& scan) {
+  // With its odometry: what the filter would drop silently is rejected here, with the reason.
+  if (const char* problem = scan_input_problem(scan)) return reject(options_.laser_channel, problem);
+  if (pending_.size() >= options_.max_pending) {
+    pending_.pop_front();
+    ++stats_.dropped;
+  }
+  pending_.push_back(std::move(scan));
+  ready_.notify_one();
+}
+
+void LiveInput::pair_waiting(std::chrono::steady_clock::time_point now_wall) {
+  while (!waiting_.empty()) {
+    WaitingScan& w = waiting_.front();
+    const OdometryAt q = odometry_.at(w.scan.timestamp_s);
+    const bool waited_out = now_wall >= w.deadline || waiting_.size() > kMaxWaitingScans;
+    bool paired = false;
+    switch (q.lookup) {
+      case OdometryLookup::kInterpolated:
+        paired = true;
+        break;
+      case OdometryLookup::kExtrapolated:  // the next message may still come: wait for it
+      case OdometryLookup::kNotYet:
+      case OdometryLookup::kEmpty:
+        if (!waited_out) return;
+        if (q.lookup == OdometryLookup::kExtrapolated) {
+          paired = true;
+          ++stats_.extrapolated;
+        } else if (q.lookup == OdometryLookup::kEmpty) {
+          ++stats_.without_odometry;
+        } else {
+          ++stats_.odometry_timeout;
+        }
+        break;
+      case OdometryLookup::kTooOld:
+        ++stats_.older_than_odometry;
+        break;
+      case OdometryLookup::kInGap:
+        ++stats_.in_odometry_gap;
+        break;
+    }
+    if (paired) {
+      w.scan.odometry = q.pose;
+      enqueue(std::move(w.scan));
+    }
+    waiting_.pop_front();
+  }
 }
 
 void LiveInput::handle_laser(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -74,25 +146,38 @@ void LiveInput::handle_laser(const lcm::ReceiveBuffer* rbuf, const std::string& 
   std::lock_guard<std::mutex> lock(mutex_);
   if (!why.empty()) return reject(channel, why);
   ++stats_.laser_messages;
-  if (!have_odometry_) {
-    ++stats_.without_odometry;
-    return;
-  }
   LaserScan scan;
-  scan.timestamp_s = seconds_of(m.utime);
-  scan.odometry = odometry_.pose;
+  scan.timestamp_s = seconds_of(m.utime) + options_.laser_time_offset_s;
   scan.laser_offset = options_.laser_offset;
   scan.start_angle_rad = m.start_angle_rad;
   scan.angle_increment_rad = m.angle_increment_rad;
   scan.ranges_m = std::move(m.ranges_m);
-  // The filter would drop it silently: say why here, like a bad message.
+  // The same checks as enqueue(), before the scan waits (its odometry is 0 until paired).
   if (const char* problem = scan_input_problem(scan)) return reject(channel, problem);
-  if (pending_.size() >= options_.max_pending) {
-    pending_.pop_front();
-    ++stats_.dropped;
+  if (have_laser_time_) {
+    const double step = scan.timestamp_s - last_laser_time_s_;
+    if (step < -options_.odometry.clock_jump_s) {
+      ++stats_.laser_clock_jumps;  // the laser's clock was reset: start again from here
+    } else if (step <= 0) {
+      ++stats_.laser_backwards;
+      return;
+    }
   }
-  pending_.push_back(std::move(scan));
-  ready_.notify_one();
+  have_laser_time_ = true;
+  last_laser_time_s_ = scan.timestamp_s;
+  if (options_.pairing == OdometryPairing::kLatest) {
+    if (odometry_.empty()) {
+      ++stats_.without_odometry;
+      return;
+    }
+    scan.odometry = odometry_.at(odometry_.newest_s()).pose;
+    return enqueue(std::move(scan));
+  }
+  const auto now = std::chrono::steady_clock::now();
+  const auto wait = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(options_.odometry_wait_s));
+  waiting_.push_back({std::move(scan), now + wait});
+  pair_waiting(now);
 }
 
 bool LiveInput::next(LaserScan& scan, double timeout_s) {
@@ -106,7 +191,16 @@ bool LiveInput::next(LaserScan& scan, double timeout_s) {
 
 LiveInputStats LiveInput::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return stats_;
+  LiveInputStats s = stats_;
+  s.odometry = odometry_.stats();
+  s.time_offset = fit_.estimate();
+  return s;
+}
+
+void LiveInput::report_update(double timestamp_s, const Pose2& matched) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  fit_.add_update(timestamp_s, matched);
+  fit_.evaluate(odometry_);
 }
 
 }  // namespace rbpf

@@ -6,6 +6,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "core/corrected_odometry.h"
 #include "lcm/input_decoder.h"
 #include "lcm/tile_codec.h"
 #include "rbpf_lcm/loop_closure_t.hpp"
@@ -57,28 +58,14 @@ void SlamPublisher::on_update(const ParticleFilter& filter, const NodeCounters& 
 
   // Best pose, with the weighted spread of the set as covariance.
   const Pose2 best = ps[filter.best_index()].pose;
-  double mx = 0, my = 0, ms = 0, mc = 0;
-  for (size_t i = 0; i < ps.size(); ++i) {
-    mx += w[i] * ps[i].pose.x;
-    my += w[i] * ps[i].pose.y;
-    ms += w[i] * std::sin(ps[i].pose.theta);
-    mc += w[i] * std::cos(ps[i].pose.theta);
-  }
-  const double mt = std::atan2(ms, mc);
-  double cov[3][3] = {};
-  for (size_t i = 0; i < ps.size(); ++i) {
-    const double d[3] = {ps[i].pose.x - mx, ps[i].pose.y - my, normalize_angle(ps[i].pose.theta - mt)};
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) cov[r][c] += w[i] * d[r] * d[c];
-  }
+  const PoseCovariance cov = particle_covariance(ps, w);
   rbpf_lcm::pose_estimate_t pose;
   pose.utime = utime;
   pose.update = static_cast<int32_t>(s.updates);
   pose.x_m = best.x;
   pose.y_m = best.y;
   pose.theta_rad = best.theta;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) pose.covariance[3 * r + c] = cov[r][c];
+  for (int i = 0; i < 9; ++i) pose.covariance[i] = cov[i];
   publish("POSE", pose);
 
   // The particle cloud, every k-th particle past the cap.
@@ -237,6 +224,12 @@ void SlamPublisher::publish_status(const ParticleFilter& filter, const NodeCount
   st.scans_processed = static_cast<int64_t>(s.scans);
   st.scans_dropped = counters.scans_dropped;
   st.messages_rejected = counters.messages_rejected;
+  st.scans_without_odometry = counters.scans_without_odometry;
+  st.time_backwards = counters.time_backwards;
+  st.odometry_gaps = counters.odometry_gaps;
+  st.clock_jumps = counters.clock_jumps;
+  st.time_offset_fitted = counters.time_offset_fitted;
+  st.laser_time_offset_fit_s = counters.laser_time_offset_fit_s;
   st.particles = static_cast<int32_t>(filter.particles().size());
   st.particles_requested = filter.requested_particles();
   st.update_ms = 1e3 * s.last_update_s;

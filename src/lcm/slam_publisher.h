@@ -52,6 +52,12 @@ struct NodeCounters {
   int64_t scans_received = 0;
   int64_t scans_dropped = 0;
   int64_t messages_rejected = 0;
+  int64_t scans_without_odometry = 0;  // live's odometry pairing (see slam_status_t)
+  int64_t time_backwards = 0;
+  int64_t odometry_gaps = 0;
+  int64_t clock_jumps = 0;
+  bool time_offset_fitted = false;
+  double laser_time_offset_fit_s = 0.0;
   int64_t rss_bytes = 0;
   std::string source;
 };

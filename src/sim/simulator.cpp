@@ -117,7 +117,47 @@ void validate(const SimulatorOptions& o) {
           "must be a number in [0, 180] (degrees)", o.turn_loss_deg);
   require(positive(o.turn_loss_min_rate), "turn_loss_min_rate",
           "must be a positive number (rad/s)", o.turn_loss_min_rate);
+  require(non_negative(o.odom_rate_hz) && o.odom_rate_hz <= 1000.0, "odom_rate_hz",
+          "must be a number in [0, 1000] (Hz, 0: no ODOM lines)", o.odom_rate_hz);
+  require(non_negative(o.odom_phase_s) && (o.odom_rate_hz == 0.0 || o.odom_phase_s * o.odom_rate_hz < 1.0),
+          "odom_phase_s", "must be in [0, 1 / odom_rate_hz) (s)", o.odom_phase_s);
 }
+
+// The ODOM stream of SimulatorOptions::odom_rate_hz: line j at
+// first_s + j / rate, emitted as the integration passes its time.
+class OdometryStream {
+ public:
+  OdometryStream(const SimulatorOptions& o, double start_s, std::ostream& log)
+      : rate_(o.odom_rate_hz), log_(log) {
+    const double lead = std::ceil(0.1 * rate_ - 1e-9) / rate_;  // whole periods, >= 0.1 s
+    first_s_ = start_s - lead + o.odom_phase_s;
+  }
+  bool enabled() const { return rate_ > 0.0; }
+  // Lines at or before t_s, the robot at rest at `pose` (before the first scan).
+  void at_rest(double t_s, const Pose2& pose) {
+    while (enabled() && time(next_) <= t_s) write(time(next_++), pose, {});
+  }
+  // Lines in (t0_s, t1_s], between the odometry poses o0 at t0_s and o1 at t1_s.
+  void step(double t0_s, const Pose2& o0, double t1_s, const Pose2& o1) {
+    if (!enabled()) return;
+    const double dt = t1_s - t0_s;
+    const Pose2 d = between(o0, o1);
+    while (time(next_) <= t1_s) {
+      const double t = time(next_++);
+      if (t > t0_s) write(t, interpolate_pose(o0, o1, (t - t0_s) / dt), {d.x / dt, 0.0, d.theta / dt});
+    }
+  }
+
+ private:
+  double time(size_t j) const { return first_s_ + static_cast<double>(j) / rate_; }
+  void write(double t, const Pose2& pose, const Pose2& velocity) {
+    log_ << format_odom_line({t, pose, velocity.x, velocity.theta}) << '\n';
+  }
+  double rate_;
+  double first_s_ = 0.0;
+  size_t next_ = 0;
+  std::ostream& log_;
+};
 
 // Whether a true step turns at least `min_rate` (the test of a fast turn).
 bool fast_step(const Pose2& d, double dt, double min_rate) {
@@ -278,15 +318,12 @@ SimulationSummary simulate(const SimulatorOptions& options, const std::string& l
   std::vector<double> path;  // path length at each scan, m
   gt.reserve(scans);
   path.reserve(scans);
-  for (size_t k = 0; k < scans; ++k) {
-    const double t = kStartTime + static_cast<double>(k) / options.scan_rate_hz;
-    gt.push_back({t, robot.pose()});
-    path.push_back(path_length);
-    log << format_flaser_line(make_scan(world, robot.pose(), odom, t, options, laser_rng))
-        << '\n';
-    if (k + 1 == scans) break;
+  OdometryStream odometry_stream(options, kStartTime, log);
+  odometry_stream.at_rest(kStartTime, odom);
+  // One scan interval of driving: the odometry integrated, its ODOM lines written.
+  const auto drive = [&](double t_from) {
     for (int s = 0; s < steps; ++s) {
-      const Pose2 before = robot.pose();
+      const Pose2 before = robot.pose(), odom_before = odom;
       robot.step(dt);
       const Pose2 d = between(before, robot.pose());
       path_length += std::hypot(d.x, d.y);
@@ -294,7 +331,22 @@ SimulationSummary simulate(const SimulatorOptions& options, const std::string& l
       const Pose2 m = biased_increment(d, options, slipping ? slip_keep : 1.0);
       odom = compose(odom, noisy_increment(m, d, options, odom_rng));
       ++step_index;
+      odometry_stream.step(t_from + s * dt, odom_before, t_from + (s + 1) * dt, odom);
     }
+  };
+  for (size_t k = 0; k < scans; ++k) {
+    const double t = kStartTime + static_cast<double>(k) / options.scan_rate_hz;
+    gt.push_back({t, robot.pose()});
+    path.push_back(path_length);
+    log << format_flaser_line(make_scan(world, robot.pose(), odom, t, options, laser_rng))
+        << '\n';
+    if (k + 1 == scans) {
+      const double driven_m = path_length;
+      if (odometry_stream.enabled()) drive(t);  // odometry after the last scan too
+      path_length = driven_m;
+      break;
+    }
+    drive(t);
   }
   log.close();
   if (!log) throw std::runtime_error("simulate: failed writing log '" + log_path + "'");

@@ -38,6 +38,15 @@ struct SimulatorOptions {
   // the 90-degree corners of every built-in world), nothing is lost.
   double turn_loss_deg = 0.0;
   double turn_loss_min_rate = 0.5;    // rad/s, > 0
+  // A separate odometry stream, as a robot's driver publishes it: ODOM lines
+  // at odom_rate_hz (0: none, the log holds the FLASER lines only), the first
+  // at odom_phase_s (in [0, 1 / rate)) after a whole number of periods before
+  // the first scan, at exact times. Each is the odometry the scans carry,
+  // interpolated at its time between the 50 Hz integration steps; the stream
+  // starts 0.1 s before the first scan (the robot at rest) and ends one scan
+  // interval after the last. It changes nothing else in the log.
+  double odom_rate_hz = 0.0;
+  double odom_phase_s = 0.007;
 };
 
 struct SimulationSummary {

@@ -20,3 +20,6 @@ rbpf_add_test(filter_out_of_memory_test SOURCES filter_out_of_memory_test.cpp LI
 rbpf_add_test(pose_graph_test SOURCES pose_graph_test.cpp LIBS rbpf_core)
 rbpf_add_test(correlative_matcher_test SOURCES correlative_matcher_test.cpp LIBS rbpf_core)
 rbpf_add_test(tracking_guard_test SOURCES tracking_guard_test.cpp LIBS rbpf_core)
+rbpf_add_test(odometry_buffer_test SOURCES odometry_buffer_test.cpp LIBS rbpf_core)
+rbpf_add_test(time_offset_fit_test SOURCES time_offset_fit_test.cpp LIBS rbpf_core)
+rbpf_add_test(corrected_odometry_test SOURCES corrected_odometry_test.cpp LIBS rbpf_core)

@@ -55,3 +55,7 @@ add_test(NAME lcm_e2e_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_e2e_test.sh ${cli_binary} ${carmen2lcm_binary}
                  ${RBPF_PYTHON} ${PROJECT_SOURCE_DIR}/tools/rbpf-monitor)
 set_tests_properties(lcm_e2e_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
+add_test(NAME odometry_stream_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/odometry_stream_test.sh ${cli_binary} ${carmen2lcm_binary}
+                 ${RBPF_PYTHON})
+set_tests_properties(odometry_stream_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)

@@ -165,7 +165,7 @@ TEST(CarmenReader, IntelBenchmarkLog) {
   const std::string path = test::dataset_path("intel.clf.gz");
   if (path.empty()) GTEST_SKIP() << "intel.clf.gz not found (set RBPF_DATASETS or add ../shared/datasets)";
   const auto t0 = std::chrono::steady_clock::now();
-  CarmenReader reader(path, {true, {}});
+  CarmenReader reader(path, {true, {}, {}});
   LaserScan scan;
   size_t beams_ok = 0;
   double first_t = 0.0, last_t = 0.0;

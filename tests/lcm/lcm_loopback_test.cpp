@@ -4,9 +4,11 @@
 // pairs laser with odometry, drops when busy, and ignores bad messages.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <set>
 #include <string>
 #include <thread>
@@ -21,12 +23,14 @@
 #include "io/carmen_reader.h"
 #include "lcm/input_decoder.h"
 #include "lcm/live_input.h"
+#include "lcm/robot_pose_publisher.h"
 #include "lcm/slam_publisher.h"
 #include "lcm/tile_codec.h"
 #include "rbpf_lcm/loop_closure_t.hpp"
 #include "rbpf_lcm/map_info_t.hpp"
 #include "rbpf_lcm/map_tiles_t.hpp"
 #include "rbpf_lcm/path_t.hpp"
+#include "rbpf_lcm/pose_estimate_t.hpp"
 #include "rbpf_lcm/slam_status_t.hpp"
 #include "sim/simulator.h"
 
@@ -300,12 +304,13 @@ TEST(LcmLoopbackTest, LiveInputPairsDropsAndRejects) {
   LiveInputOptions o;
   o.lcm_url = test_url(2);
   o.max_pending = 2;
+  o.odometry_wait_s = 0.05;
   LiveInput input(o);
   lcm::LCM tx(o.lcm_url);
   ASSERT_TRUE(tx.good());
 
   bot_core::planar_lidar_t l = laser(1000);
-  tx.publish("LIDAR", &l);  // before any odometry: counted, not usable
+  tx.publish("LIDAR", &l);  // before any odometry: waits, then counted, not usable
   ASSERT_TRUE(eventually([&] { return input.stats().without_odometry == 1; }));
   bot_core::pose_t p = odometry(1500, 2.5);
   tx.publish("POSE", &p);
@@ -314,8 +319,10 @@ TEST(LcmLoopbackTest, LiveInputPairsDropsAndRejects) {
     l = laser(t);
     tx.publish("LIDAR", &l);
   }
-  ASSERT_TRUE(eventually([&] { return input.stats().laser_messages == 4; }));
-  EXPECT_EQ(input.stats().dropped, 1);  // three scans, room for two: the oldest went
+  p = odometry(5500, 2.5);  // odometry after them: all three are paired
+  tx.publish("POSE", &p);
+  ASSERT_TRUE(eventually([&] { return input.stats().dropped == 1; }));  // room for two: the oldest went
+  EXPECT_EQ(input.stats().laser_messages, 4);
   LaserScan scan;
   ASSERT_TRUE(input.next(scan, 1.0));
   EXPECT_DOUBLE_EQ(scan.timestamp_s, 0.003);
@@ -338,21 +345,156 @@ TEST(LcmLoopbackTest, LiveInputPairsDropsAndRejects) {
   ASSERT_TRUE(eventually([&] { return input.stats().rejected == 3; }));
   EXPECT_EQ(input.stats().laser_messages, 4);
   EXPECT_FALSE(input.stats().last_rejection.empty());
-  l = laser(6000);
+  l = laser(5400);
   tx.publish("LIDAR", &l);  // and it goes on
   ASSERT_TRUE(input.next(scan, 2.0));
-  EXPECT_DOUBLE_EQ(scan.timestamp_s, 0.006);
+  EXPECT_DOUBLE_EQ(scan.timestamp_s, 0.0054);
 
   // A scan the filter would refuse (scan_input_problem) is rejected here, with
   // the reason, instead of vanishing inside the filter.
   p = odometry(6500, 2e7);
   tx.publish("POSE", &p);
-  ASSERT_TRUE(eventually([&] { return input.stats().odometry_messages == 2; }));
-  l = laser(7000);
+  ASSERT_TRUE(eventually([&] { return input.stats().odometry_messages == 3; }));
+  l = laser(6500);
   tx.publish("LIDAR", &l);
   ASSERT_TRUE(eventually([&] { return input.stats().rejected == 4; }));
   EXPECT_EQ(input.stats().last_rejection, "LIDAR: odometry x or y is beyond 1e7 m");
   EXPECT_FALSE(input.next(scan, 0.05));
+}
+
+// Odometry by time: each scan gets the odometry interpolated at its stamp
+// plus laser_time_offset_s; the numbers are worked out by hand.
+TEST(LcmLoopbackTest, LiveInputInterpolatesOdometryAtEachScansTime) {
+  LiveInputOptions o;
+  o.lcm_url = test_url(4);
+  o.max_pending = 100;
+  o.odometry_wait_s = 0.05;
+  o.laser_time_offset_s = 0.002;  // the laser stamps 2 ms early
+  LiveInput input(o);
+  lcm::LCM tx(o.lcm_url);
+  ASSERT_TRUE(tx.good());
+  // 50 Hz odometry, 0.5 m/s along x: x = 1.0 at 10.000 s, 1.01 at 10.020 s.
+  bot_core::pose_t p = odometry(10000000, 1.0);
+  tx.publish("POSE", &p);
+  bot_core::planar_lidar_t l = laser(10003000);  // at 10.005 s: a quarter of the way
+  tx.publish("LIDAR", &l);
+  p = odometry(10020000, 1.01);
+  tx.publish("POSE", &p);
+  LaserScan scan;
+  ASSERT_TRUE(input.next(scan, 2.0));
+  EXPECT_DOUBLE_EQ(scan.timestamp_s, 10.005);
+  EXPECT_NEAR(scan.odometry.x, 1.0025, 1e-12);
+
+  // 4 ms past the newest odometry and none follows: after the wait,
+  // extrapolated at 0.5 m/s (within the 50 ms bound) ...
+  l = laser(10022000);
+  tx.publish("LIDAR", &l);
+  ASSERT_TRUE(input.next(scan, 2.0));
+  EXPECT_NEAR(scan.odometry.x, 1.012, 1e-12);
+  EXPECT_EQ(input.stats().extrapolated, 1);
+  // ... 0.2 s past it: dropped when the wait runs out.
+  l = laser(10218000);
+  tx.publish("LIDAR", &l);
+  ASSERT_TRUE(eventually([&] { return input.stats().odometry_timeout == 1; }));
+  // Stamped before the previous scan: dropped.
+  l = laser(10100000);
+  tx.publish("LIDAR", &l);
+  ASSERT_TRUE(eventually([&] { return input.stats().laser_backwards == 1; }));
+  // Odometry going back in time: refused and counted; then a 0.5 s gap.
+  p = odometry(10010000, 9.0);
+  tx.publish("POSE", &p);
+  p = odometry(10520000, 1.26);
+  tx.publish("POSE", &p);
+  ASSERT_TRUE(eventually([&] { return input.stats().odometry.gaps == 1; }));
+  EXPECT_EQ(input.stats().odometry.backwards, 1);
+  l = laser(10298000);  // at 10.300 s, inside the gap: dropped
+  tx.publish("LIDAR", &l);
+  ASSERT_TRUE(eventually([&] { return input.stats().in_odometry_gap == 1; }));
+  // The stream goes on; a scan older than every buffered message (2 s span) is dropped.
+  for (int i = 1; i <= 150; ++i) {
+    p = odometry(10520000 + i * 20000, 1.26 + i * 0.01);
+    tx.publish("POSE", &p);
+    if (i % 10 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));  // no burst for the socket
+  }
+  ASSERT_TRUE(eventually([&] { return input.stats().odometry_messages == 154; })) << input.stats().odometry_messages;
+  l = laser(10530000);  // 10.532 s: older than the buffer, which starts near 11.5 s
+  tx.publish("LIDAR", &l);
+  ASSERT_TRUE(eventually([&] { return input.stats().older_than_odometry == 1; }));
+  l = laser(13508000);  // 13.510 s: between 13.500 (x 2.75) and 13.520 (x 2.76)
+  tx.publish("LIDAR", &l);
+  ASSERT_TRUE(input.next(scan, 2.0));
+  EXPECT_NEAR(scan.odometry.x, 2.755, 1e-9);
+  EXPECT_FALSE(input.next(scan, 0.05));
+  EXPECT_EQ(input.stats().laser_messages, 7);
+}
+
+// The older rule, kept for comparison: the latest odometry message, whatever its time.
+TEST(LcmLoopbackTest, LiveInputLatestPairingTakesTheNewestMessage) {
+  LiveInputOptions o;
+  o.lcm_url = test_url(5);
+  o.pairing = OdometryPairing::kLatest;
+  LiveInput input(o);
+  lcm::LCM tx(o.lcm_url);
+  ASSERT_TRUE(tx.good());
+  bot_core::pose_t p = odometry(10000000, 1.0);
+  tx.publish("POSE", &p);
+  ASSERT_TRUE(eventually([&] { return input.stats().odometry_messages == 1; }));
+  bot_core::planar_lidar_t l = laser(10015000);
+  tx.publish("LIDAR", &l);
+  LaserScan scan;
+  ASSERT_TRUE(input.next(scan, 2.0));
+  EXPECT_EQ(scan.odometry.x, 1.0);  // 15 ms stale
+}
+
+// The corrected pose at the odometry's rate: each odometry message LiveInput
+// accepts, moved by the latest correction, on RBPF_ROBOT_POSE.
+TEST(LcmLoopbackTest, RobotPoseFollowsEveryOdometryMessage) {
+  const std::string url = test_url(6);
+  RobotPosePublisher robot_pose(url, "RBPF_ROBOT_POSE", MotionNoise{});
+  LiveInputOptions o;
+  o.lcm_url = url;
+  o.on_odometry = [&](const OdometryMessage& m) { robot_pose.on_odometry(m); };
+  LiveInput input(o);
+  lcm::LCM rx(url);
+  std::vector<rbpf_lcm::pose_estimate_t> got;
+  std::mutex got_mutex;
+  struct Handler {
+    std::vector<rbpf_lcm::pose_estimate_t>* got;
+    std::mutex* mutex;
+    void on(const lcm::ReceiveBuffer*, const std::string&, const rbpf_lcm::pose_estimate_t* m) {
+      std::lock_guard<std::mutex> lock(*mutex);
+      got->push_back(*m);
+    }
+  } handler{&got, &got_mutex};
+  rx.subscribe("RBPF_ROBOT_POSE", &Handler::on, &handler);
+  std::atomic<bool> stop{false};
+  std::thread rx_thread([&] {
+    while (!stop) rx.handleTimeout(20);
+  });
+  lcm::LCM tx(url);
+  bot_core::pose_t p = odometry(1000000, 10.0);
+  tx.publish("POSE", &p);  // before any correction: nothing published
+  ASSERT_TRUE(eventually([&] { return input.stats().odometry_messages == 1; }));
+  PoseWithCovariance at_update;
+  at_update.pose = {1.0, 2.0, kPi / 2};
+  robot_pose.set_correction(7, at_update, {10.0, 0.0, 0.0});
+  p = odometry(1020000, 11.0);  // 1 m ahead on odometry: (1, 3) in the map
+  tx.publish("POSE", &p);
+  p = odometry(1010000, 12.0);  // back in time: refused by the buffer, not published
+  tx.publish("POSE", &p);
+  ASSERT_TRUE(eventually([&] { return input.stats().odometry.backwards == 1; }));
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> lock(got_mutex);
+    return got.size() == 1;
+  }));
+  stop = true;
+  rx_thread.join();
+  EXPECT_EQ(robot_pose.published(), 1);
+  EXPECT_EQ(got[0].utime, 1020000);
+  EXPECT_EQ(got[0].update, 7);
+  EXPECT_NEAR(got[0].x_m, 1.0, 1e-12);
+  EXPECT_NEAR(got[0].y_m, 3.0, 1e-12);
+  EXPECT_NEAR(got[0].covariance[4], 0.1 * 0.1, 1e-12);  // srr x 1 m along the map's y
 }
 
 }  // namespace

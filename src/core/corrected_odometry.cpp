@@ -1,0 +1,49 @@
+#include "core/corrected_odometry.h"
+
+#include <cmath>
+
+#include "core/particle.h"
+
+namespace rbpf {
+
+PoseCovariance particle_covariance(const std::vector<Particle>& ps, const std::vector<double>& w) {
+  double mx = 0, my = 0, ms = 0, mc = 0;
+  for (size_t i = 0; i < ps.size(); ++i) {
+    mx += w[i] * ps[i].pose.x;
+    my += w[i] * ps[i].pose.y;
+    ms += w[i] * std::sin(ps[i].pose.theta);
+    mc += w[i] * std::cos(ps[i].pose.theta);
+  }
+  const double mt = std::atan2(ms, mc);
+  PoseCovariance cov{};
+  for (size_t i = 0; i < ps.size(); ++i) {
+    const double d[3] = {ps[i].pose.x - mx, ps[i].pose.y - my, normalize_angle(ps[i].pose.theta - mt)};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) cov[3 * r + c] += w[i] * d[r] * d[c];
+  }
+  return cov;
+}
+
+void CorrectedOdometry::set_correction(int update, const PoseWithCovariance& map_pose, const Pose2& odometry) {
+  update_ = update;
+  at_update_ = map_pose;
+  odometry_at_update_ = odometry;
+}
+
+PoseWithCovariance CorrectedOdometry::at(const Pose2& odometry) const {
+  const Pose2 delta = between(odometry_at_update_, odometry);
+  PoseWithCovariance out;
+  out.pose = compose(at_update_.pose, delta);  // T ⊕ o with T = x_k ⊕ o_k⁻¹
+  const MotionSigma s = model_.sigma(delta);
+  const double c = std::cos(at_update_.pose.theta), sn = std::sin(at_update_.pose.theta);
+  const double vx = s.x * s.x, vy = s.y * s.y;
+  out.covariance = at_update_.covariance;
+  out.covariance[0] += c * c * vx + sn * sn * vy;
+  out.covariance[1] += c * sn * (vx - vy);
+  out.covariance[3] += c * sn * (vx - vy);
+  out.covariance[4] += sn * sn * vx + c * c * vy;
+  out.covariance[8] += s.theta * s.theta;
+  return out;
+}
+
+}  // namespace rbpf
