@@ -132,7 +132,9 @@ void run_live(LiveArgs a) {
     robot_pose = std::make_unique<RobotPosePublisher>(a.publish_options.lcm_url,
                                                       a.publish_options.channel_prefix + "ROBOT_POSE",
                                                       MotionNoise{config.srr, config.srt, config.str, config.stt});
-    a.input.on_odometry = [p = robot_pose.get()](const OdometryMessage& m) { p->on_odometry(m); };
+    a.input.on_odometry = [p = robot_pose.get()](const OdometryMessage& m, bool restarted) {
+      p->on_odometry(m, restarted);
+    };
   }
   LiveInput input(a.input);
   std::signal(SIGINT, on_signal);

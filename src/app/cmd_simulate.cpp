@@ -84,6 +84,10 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed,
                   "noise seed, 0 to 18446744073709551615 (default " + std::to_string(args->options.seed) + ")");
   cmd->add_option("--duration", args->options.duration_s, "seconds of driving")->capture_default_str();
+  cmd->add_option("--scan-rate", args->options.scan_rate_hz, "laser scans per second (e.g. 40 for a fast laser)")
+      ->type_name("HZ")
+      ->capture_default_str();
+  cmd->add_option("--beams", args->options.beams, "beams per scan, over 180 degrees")->capture_default_str();
   SimulatorOptions& o = args->options;
   cmd->add_option("--odom-rot-bias", o.odom_rot_bias_per_m,
                   "systematic odometry heading drift per metre driven, -0.1 to 0.1 "

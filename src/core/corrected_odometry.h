@@ -41,6 +41,7 @@ class CorrectedOdometry {
   // the odometry the update's scan was paired with.
   void set_correction(int update, const PoseWithCovariance& map_pose, const Pose2& odometry);
   bool has_correction() const { return update_ > 0; }
+  void clear() { update_ = 0; }  // no correction until the next set_correction()
   int update() const { return update_; }  // 0 before the first
 
   // `odometry` in the map frame (has_correction() first).

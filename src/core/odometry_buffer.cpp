@@ -44,6 +44,14 @@ OdometryInsert OdometryBuffer::insert(double time_s, const Pose2& pose) {
   return result;
 }
 
+void OdometryBuffer::forget_before(double t) {
+  while (messages_.size() > 2 && messages_[1].time_s <= t) messages_.pop_front();
+}
+
+void OdometryBuffer::keep_newest(size_t n) {
+  while (messages_.size() > std::max<size_t>(n, 2)) messages_.pop_front();
+}
+
 OdometryAt OdometryBuffer::at(double t) const {
   OdometryAt out;
   if (messages_.empty()) return out;

@@ -3,12 +3,13 @@
 //
 // A robot's laser and odometry arrive as separate streams at their own rates
 // and phases; the filter wants u_t at each scan's time t. The pose at t is
-// interpolated between the two messages around it (interpolate_pose, pose.h:
-// x and y linearly, the heading along the shorter arc) in proportion to time (the robot's
-// motion over one odometry period, 10-20 ms, is close to a straight line at
-// constant speed). Past the newest message it is extrapolated at the last
-// segment's velocity, but only by max_extrapolation_s; further is "not yet",
-// for the caller to wait for the next message.
+// interpolated between the two messages around it in proportion to time
+// (interpolate_pose, pose.h: x and y linearly, the heading along the shorter
+// arc; over one odometry period, 10-20 ms, the robot's motion is close to a
+// straight line at constant speed). Past the newest message it is
+// extrapolated at the last segment's velocity, but only by
+// max_extrapolation_s; further is "not yet", for the caller to wait for the
+// next message.
 //
 // Messages must come in time order. One older than the newest (a driver
 // re-sending, a reordered packet) is refused and counted; one more than
@@ -73,6 +74,12 @@ class OdometryBuffer {
   OdometryInsert insert(double time_s, const Pose2& pose);
 
   OdometryAt at(double time_s) const;
+  // Drops the messages no query at or after time_s needs (the newest
+  // message at or before it stays), for a caller that keeps a longer
+  // history than span_s by need (a huge span_s) and trims it itself.
+  void forget_before(double time_s);
+  // Drops the oldest messages until at most max(n, 2) are left.
+  void keep_newest(size_t n);
 
   bool empty() const { return messages_.empty(); }
   double newest_s() const { return messages_.back().time_s; }  // !empty()

@@ -14,16 +14,19 @@ constexpr size_t kMaxWaiting = 64;
 }  // namespace
 
 TimeOffsetFit::TimeOffsetFit(const TimeOffsetFitParams& p) : params_(p) {
-  if (!(p.step_s > 0) || !(p.step_s <= p.max_offset_s) || !(p.max_offset_s <= 10.0) || !(p.sigma_xy_m > 0) ||
-      !(p.sigma_theta_rad > 0))
-    throw std::invalid_argument("TimeOffsetFit: need 0 < step_s <= max_offset_s <= 10 s and sigmas > 0");
+  if (!(p.step_s > 0) || !(p.step_s <= p.max_offset_s) || !(p.max_offset_s <= 10.0) ||
+      !(p.max_offset_s / p.step_s <= 1e5) || !(p.sigma_xy_m > 0) || !(p.sigma_theta_rad > 0))
+    throw std::invalid_argument(
+        "TimeOffsetFit: need 0 < step_s <= max_offset_s <= 10 s, at most 1e5 steps, and sigmas > 0");
   const long half = std::lround(std::floor(p.max_offset_s / p.step_s + 1e-9));
   for (long i = -half; i <= half; ++i) candidates_s_.push_back(static_cast<double>(i) * p.step_s);
   cost_.assign(candidates_s_.size(), 0.0);
 }
 
 void TimeOffsetFit::add_update(double time_s, const Pose2& matched) {
-  if (!waiting_.empty() && !(time_s > waiting_.back().time_s)) return;  // out of order: not a pair
+  if (!std::isfinite(time_s)) return;
+  const double last = !waiting_.empty() ? waiting_.back().time_s : have_previous_ ? previous_.time_s : -INFINITY;
+  if (!(time_s > last)) restart();  // the clock went back: what waits belongs to the old one
   if (waiting_.size() == kMaxWaiting) {
     waiting_.pop_front();
     have_previous_ = false;
@@ -42,7 +45,16 @@ bool TimeOffsetFit::odometry_at_candidates(const OdometryBuffer& odometry, doubl
   return true;
 }
 
+void TimeOffsetFit::restart() {
+  waiting_.clear();
+  have_previous_ = false;
+}
+
 void TimeOffsetFit::evaluate(const OdometryBuffer& odometry) {
+  if (odometry.stats().clock_jumps != clock_jumps_seen_) {  // the odometry's stream started again
+    clock_jumps_seen_ = odometry.stats().clock_jumps;
+    restart();
+  }
   while (!waiting_.empty() && !odometry.empty() && waiting_.front().time_s + params_.max_offset_s <= odometry.newest_s()) {
     const Update u = waiting_.front();
     waiting_.pop_front();

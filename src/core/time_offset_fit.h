@@ -14,10 +14,14 @@
 //
 // A candidate needs the odometry on both sides of t + d, so an update is
 // evaluated once the buffer reaches t + max_offset_s; an update that the
-// buffer cannot cover (a gap, a scan too old) breaks the chain of pairs.
+// buffer cannot cover (a gap, a scan too old) breaks the chain of pairs, and
+// so does a clock jump (an update stamped before the previous one, or a
+// restart of the odometry buffer's stream): the sums so far are kept.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <vector>
 
@@ -42,7 +46,8 @@ struct TimeOffsetEstimate {
 
 class TimeOffsetFit {
  public:
-  // Throws std::invalid_argument unless 0 < step_s <= max_offset_s <= 10 s and the sigmas are > 0.
+  // Throws std::invalid_argument unless 0 < step_s <= max_offset_s <= 10 s,
+  // max_offset_s / step_s <= 1e5 and the sigmas are > 0.
   explicit TimeOffsetFit(const TimeOffsetFitParams& params = {});
 
   // A filter update: the time its scan was paired with odometry at, and the
@@ -53,6 +58,9 @@ class TimeOffsetFit {
 
   TimeOffsetEstimate estimate() const;
   size_t waiting() const { return waiting_.size(); }
+  // The oldest update still to be evaluated (+inf if none): the odometry
+  // from its time - max_offset_s on is still needed.
+  double oldest_waiting_s() const { return waiting_.empty() ? INFINITY : waiting_.front().time_s; }
 
  private:
   struct Update {
@@ -60,6 +68,7 @@ class TimeOffsetFit {
     Pose2 matched;
   };
   // Odometry at time_s + every candidate; false if one is not interpolated.
+  void restart();  // forgets the waiting updates and the previous one
   bool odometry_at_candidates(const OdometryBuffer& odometry, double time_s, std::vector<Pose2>& out) const;
 
   TimeOffsetFitParams params_;
@@ -70,6 +79,7 @@ class TimeOffsetFit {
   Update previous_{};
   std::vector<Pose2> previous_odometry_, current_odometry_;
   size_t pairs_ = 0;
+  int64_t clock_jumps_seen_ = 0;
 };
 
 }  // namespace rbpf

@@ -1,5 +1,6 @@
 #include "lcm/live_input.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <new>
@@ -14,6 +15,14 @@ namespace {
 // Scans waiting for odometry: at 40 Hz and the default 0.2 s wait, 8. This
 // bounds a laser whose odometry stopped.
 constexpr size_t kMaxWaitingScans = 64;
+// The fit's odometry history at most (at 100 Hz, 2.8 hours): bounds it when
+// the filter falls that far behind a replay.
+constexpr size_t kMaxFitOdometry = 1000000;
+
+OdometryBufferParams fit_odometry_params(OdometryBufferParams p) {
+  p.span_s = 1e9;  // trimmed by need instead
+  return p;
+}
 
 }  // namespace
 
@@ -21,6 +30,7 @@ LiveInput::LiveInput(const LiveInputOptions& options)
     : options_(options),
       lcm_(std::make_unique<lcm::LCM>(options.lcm_url)),
       odometry_(options.odometry),
+      fit_odometry_(fit_odometry_params(options.odometry)),
       fit_(options.time_offset_fit) {
   if (!std::isfinite(options_.laser_time_offset_s) || std::fabs(options_.laser_time_offset_s) > 10.0)
     throw std::invalid_argument("LiveInput: laser_time_offset_s must be finite and within 10 s");
@@ -80,15 +90,32 @@ void LiveInput::on_laser(const lcm::ReceiveBuffer* rbuf, const std::string& chan
 void LiveInput::handle_odometry(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   OdometryMessage m;
   const std::string why = decode_pose(rbuf->data, rbuf->data_size, m);
+  OdometryInsert inserted;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!why.empty()) return reject(channel, why);
     ++stats_.odometry_messages;
-    if (odometry_.insert(seconds_of(m.utime), m.pose) == OdometryInsert::kBackwards) return;
+    inserted = odometry_.insert(seconds_of(m.utime), m.pose);
+    if (inserted == OdometryInsert::kBackwards) return;
+    fit_odometry_.insert(seconds_of(m.utime), m.pose);  // the same messages: the same verdict
     pair_waiting(std::chrono::steady_clock::now());
-    fit_.evaluate(odometry_);
+    fit_.evaluate(fit_odometry_);
+    trim_fit_odometry();
   }
-  if (options_.on_odometry) options_.on_odometry(m);
+  if (options_.on_odometry) options_.on_odometry(m, inserted == OdometryInsert::kClockJump);
+}
+
+void LiveInput::trim_fit_odometry() {
+  // Still needed: the odometry around every scan that may yet be reported
+  // (the one handed out last, those pending or waiting, and the updates the
+  // fit waits on), and around any scan to come (one span back from the newest).
+  double needed = fit_odometry_.newest_s() - options_.odometry.span_s;
+  needed = std::min(needed, fit_.oldest_waiting_s());
+  if (handed_out_) needed = std::min(needed, handed_out_s_);
+  if (!pending_.empty()) needed = std::min(needed, pending_.front().timestamp_s);
+  if (!waiting_.empty()) needed = std::min(needed, waiting_.front().scan.timestamp_s);
+  fit_odometry_.forget_before(needed - options_.time_offset_fit.max_offset_s);
+  fit_odometry_.keep_newest(kMaxFitOdometry);
 }
 
 void LiveInput::enqueue(LaserScan&& scan) {
@@ -186,6 +213,8 @@ bool LiveInput::next(LaserScan& scan, double timeout_s) {
     return false;
   scan = std::move(pending_.front());
   pending_.pop_front();
+  handed_out_ = true;
+  handed_out_s_ = scan.timestamp_s;
   return true;
 }
 
@@ -200,7 +229,7 @@ LiveInputStats LiveInput::stats() const {
 void LiveInput::report_update(double timestamp_s, const Pose2& matched) {
   std::lock_guard<std::mutex> lock(mutex_);
   fit_.add_update(timestamp_s, matched);
-  fit_.evaluate(odometry_);
+  fit_.evaluate(fit_odometry_);
 }
 
 }  // namespace rbpf

@@ -57,7 +57,8 @@ struct LiveInputOptions {
   TimeOffsetFitParams time_offset_fit;
   // Called with every odometry message the buffer accepts, on the receive
   // thread, outside LiveInput's lock; it must not block (RobotPosePublisher).
-  std::function<void(const OdometryMessage&)> on_odometry;
+  // `restarted`: the odometry's clock jumped and the stream began again here.
+  std::function<void(const OdometryMessage&, bool restarted)> on_odometry;
 };
 
 struct LiveInputStats {
@@ -108,6 +109,7 @@ class LiveInput {
   // `now_wall` past a scan's deadline it is extrapolated or dropped.
   void pair_waiting(std::chrono::steady_clock::time_point now_wall);
   void enqueue(LaserScan&& scan);
+  void trim_fit_odometry();
 
   LiveInputOptions options_;
   std::unique_ptr<lcm::LCM> lcm_;
@@ -121,7 +123,13 @@ class LiveInput {
   std::deque<LaserScan> pending_;
   LiveInputStats stats_;
   OdometryBuffer odometry_;
+  // The fit's odometry: the same messages, kept as long as an update may
+  // still be reported for them (trimmed by trim_fit_odometry), so that the
+  // fit does not depend on how far behind the filter runs.
+  OdometryBuffer fit_odometry_;
   TimeOffsetFit fit_;
+  bool handed_out_ = false;
+  double handed_out_s_ = 0.0;  // the time of the scan next() returned last
   bool have_laser_time_ = false;
   double last_laser_time_s_ = 0.0;
   std::atomic<bool> stop_{false};

@@ -22,10 +22,11 @@ void RobotPosePublisher::set_correction(int update, const PoseWithCovariance& ma
   corrected_.set_correction(update, map_pose, odometry);
 }
 
-void RobotPosePublisher::on_odometry(const OdometryMessage& m) noexcept {
+void RobotPosePublisher::on_odometry(const OdometryMessage& m, bool restarted) noexcept {
   rbpf_lcm::pose_estimate_t msg;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (restarted) corrected_.clear();
     if (!corrected_.has_correction()) return;
     const PoseWithCovariance p = corrected_.at(m.pose);
     msg.utime = m.utime;
@@ -35,7 +36,12 @@ void RobotPosePublisher::on_odometry(const OdometryMessage& m) noexcept {
     msg.theta_rad = p.pose.theta;
     for (int i = 0; i < 9; ++i) msg.covariance[i] = p.covariance[static_cast<size_t>(i)];
   }
-  if (lcm_->publish(channel_, &msg) == 0) {
+  int rc = -1;
+  try {
+    rc = lcm_->publish(channel_, &msg);
+  } catch (...) {  // LCM's C++ wrapper may allocate; nothing may leave a receive callback
+  }
+  if (rc == 0) {
     ++published_;
   } else {
     ++failed_;

@@ -35,7 +35,10 @@ class RobotPosePublisher {
 
   void set_correction(int update, const PoseWithCovariance& map_pose, const Pose2& odometry);
   // Publishes `m` corrected; a failed publish is counted, never thrown.
-  void on_odometry(const OdometryMessage& m) noexcept;
+  // `restarted` (the odometry's clock jumped: LiveInputOptions::on_odometry)
+  // drops the correction, which belongs to the old stream, until the next
+  // update sets one.
+  void on_odometry(const OdometryMessage& m, bool restarted) noexcept;
 
   int64_t published() const { return published_; }
   int64_t failed() const { return failed_; }

@@ -97,7 +97,7 @@ void validate(const SimulatorOptions& o) {
   require(positive(o.scan_rate_hz), "scan_rate_hz", "must be a positive number", o.scan_rate_hz);
   require(o.duration_s * o.scan_rate_hz <= 1e7, "duration_s * scan_rate_hz",
           "must be at most 1e7 scans", o.duration_s * o.scan_rate_hz);
-  require(o.beams >= 2, "beams", "must be at least 2", o.beams);
+  require(o.beams >= 2 && o.beams <= 100000, "beams", "must be in [2, 100000]", o.beams);
   require(positive(o.sensor_range_m), "sensor_range_m", "must be a positive number",
           o.sensor_range_m);
   require(positive(o.no_return_m), "no_return_m", "must be a positive number", o.no_return_m);
@@ -121,6 +121,8 @@ void validate(const SimulatorOptions& o) {
           "must be a number in [0, 1000] (Hz, 0: no ODOM lines)", o.odom_rate_hz);
   require(non_negative(o.odom_phase_s) && (o.odom_rate_hz == 0.0 || o.odom_phase_s * o.odom_rate_hz < 1.0),
           "odom_phase_s", "must be in [0, 1 / odom_rate_hz) (s)", o.odom_phase_s);
+  require(o.duration_s * o.odom_rate_hz <= 1e8, "duration_s * odom_rate_hz", "must be at most 1e8 ODOM lines",
+          o.duration_s * o.odom_rate_hz);
 }
 
 // The ODOM stream of SimulatorOptions::odom_rate_hz: line j at
@@ -136,16 +138,20 @@ class OdometryStream {
   // Lines at or before t_s, the robot at rest at `pose` (before the first scan).
   void at_rest(double t_s, const Pose2& pose) {
     while (enabled() && time(next_) <= t_s) write(time(next_++), pose, {});
+    last_s_ = t_s;
   }
-  // Lines in (t0_s, t1_s], between the odometry poses o0 at t0_s and o1 at t1_s.
-  void step(double t0_s, const Pose2& o0, double t1_s, const Pose2& o1) {
+  // Lines in (the previous call's t1_s, t1_s], the odometry moving from o0
+  // there to o1 at t1_s. Carrying t0 over means no line can fall between two
+  // intervals whose ends were computed differently.
+  void step(const Pose2& o0, double t1_s, const Pose2& o1) {
     if (!enabled()) return;
-    const double dt = t1_s - t0_s;
+    const double t0_s = last_s_, dt = t1_s - t0_s;
     const Pose2 d = between(o0, o1);
     while (time(next_) <= t1_s) {
       const double t = time(next_++);
-      if (t > t0_s) write(t, interpolate_pose(o0, o1, (t - t0_s) / dt), {d.x / dt, 0.0, d.theta / dt});
+      write(t, interpolate_pose(o0, o1, (t - t0_s) / dt), {d.x / dt, 0.0, d.theta / dt});
     }
+    last_s_ = t1_s;
   }
 
  private:
@@ -155,6 +161,7 @@ class OdometryStream {
   }
   double rate_;
   double first_s_ = 0.0;
+  double last_s_ = 0.0;  // end of the interval written last
   size_t next_ = 0;
   std::ostream& log_;
 };
@@ -331,7 +338,7 @@ SimulationSummary simulate(const SimulatorOptions& options, const std::string& l
       const Pose2 m = biased_increment(d, options, slipping ? slip_keep : 1.0);
       odom = compose(odom, noisy_increment(m, d, options, odom_rng));
       ++step_index;
-      odometry_stream.step(t_from + s * dt, odom_before, t_from + (s + 1) * dt, odom);
+      odometry_stream.step(odom_before, t_from + (s + 1) * dt, odom);
     }
   };
   for (size_t k = 0; k < scans; ++k) {

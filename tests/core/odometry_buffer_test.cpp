@@ -119,6 +119,23 @@ TEST(OdometryBuffer, KeepsOnlyItsSpan) {
   EXPECT_EQ(b.at(0.5).lookup, OdometryLookup::kTooOld);
 }
 
+TEST(OdometryBuffer, ForgetsOnlyWhatNoLaterQueryNeeds) {
+  OdometryBufferParams p;
+  p.span_s = 1e9;  // trimmed by the caller
+  OdometryBuffer b(p);
+  for (int i = 0; i <= 10; ++i) b.insert(i * 0.1, {i * 0.1, 0.0, 0.0});
+  b.forget_before(0.45);
+  EXPECT_NEAR(b.oldest_s(), 0.4, 1e-12);  // 0.45 still lies between 0.4 and 0.5
+  EXPECT_EQ(b.at(0.45).lookup, OdometryLookup::kInterpolated);
+  EXPECT_EQ(b.at(0.35).lookup, OdometryLookup::kTooOld);
+  b.forget_before(100.0);
+  EXPECT_EQ(b.size(), 2u);  // the last segment stays, for extrapolation
+  for (int i = 11; i <= 20; ++i) b.insert(i * 0.1, {i * 0.1, 0.0, 0.0});
+  b.keep_newest(3);
+  EXPECT_EQ(b.size(), 3u);
+  EXPECT_NEAR(b.oldest_s(), 1.8, 1e-12);
+}
+
 TEST(OdometryBuffer, RejectsUnusableParameters) {
   OdometryBufferParams gap_over_jump;
   gap_over_jump.max_gap_s = 2.0;

@@ -85,12 +85,36 @@ TEST(TimeOffsetFit, AnUpdateTheOdometryDoesNotCoverBreaksTheChain) {
   EXPECT_EQ(fit.waiting(), 1u);
 }
 
+TEST(TimeOffsetFit, StartsAgainAfterTheClockGoesBack) {
+  OdometryBufferParams p;
+  p.clock_jump_s = 1.0;
+  OdometryBuffer odometry(p);
+  TimeOffsetFit fit;
+  const auto feed = [&](double t0) {  // 3 s of 50 Hz odometry, an update every 0.5 s
+    for (int i = 0; i <= 150; ++i) {
+      const double t = t0 + i * 0.02;
+      odometry.insert(t, {i * 0.01, 0.0, 0.0});
+      if (i % 25 == 0) fit.add_update(t, {i * 0.01, 0.0, 0.0});
+      fit.evaluate(odometry);
+    }
+  };
+  feed(100.0);
+  const size_t before = fit.estimate().pairs;
+  EXPECT_GE(before, 4u);
+  feed(10.0);  // 93 s back: the stream and the fit start again, and go on pairing
+  EXPECT_GE(fit.estimate().pairs, before + 4u);
+  EXPECT_EQ(odometry.stats().clock_jumps, 1);
+}
+
 TEST(TimeOffsetFit, RejectsUnusableParameters) {
   TimeOffsetFitParams p;
   p.step_s = 0.0;
   EXPECT_THROW(TimeOffsetFit{p}, std::invalid_argument);
   p = {};
   p.max_offset_s = 20.0;
+  EXPECT_THROW(TimeOffsetFit{p}, std::invalid_argument);
+  p = {};
+  p.step_s = 1e-300;  // a grid of 1e299 candidates
   EXPECT_THROW(TimeOffsetFit{p}, std::invalid_argument);
 }
 

@@ -453,7 +453,7 @@ TEST(LcmLoopbackTest, RobotPoseFollowsEveryOdometryMessage) {
   RobotPosePublisher robot_pose(url, "RBPF_ROBOT_POSE", MotionNoise{});
   LiveInputOptions o;
   o.lcm_url = url;
-  o.on_odometry = [&](const OdometryMessage& m) { robot_pose.on_odometry(m); };
+  o.on_odometry = [&](const OdometryMessage& m, bool restarted) { robot_pose.on_odometry(m, restarted); };
   LiveInput input(o);
   lcm::LCM rx(url);
   std::vector<rbpf_lcm::pose_estimate_t> got;
@@ -487,6 +487,12 @@ TEST(LcmLoopbackTest, RobotPoseFollowsEveryOdometryMessage) {
     std::lock_guard<std::mutex> lock(got_mutex);
     return got.size() == 1;
   }));
+  // The odometry's clock jumps back 5 s (a restarted driver): the correction
+  // belonged to the old stream, nothing is published until the next update.
+  p = odometry(-4000000 + 1040000, 0.0);
+  tx.publish("POSE", &p);
+  ASSERT_TRUE(eventually([&] { return input.stats().odometry.clock_jumps == 1; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   stop = true;
   rx_thread.join();
   EXPECT_EQ(robot_pose.published(), 1);

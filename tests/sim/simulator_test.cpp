@@ -163,6 +163,45 @@ TEST_F(SimulatorTest, DefaultRunDrivesTheLoopAtLeastTwice) {
   EXPECT_GT(clearance, 0.4);
 }
 
+// All ODOM lines of a log, in file order.
+std::vector<OdometryRecord> read_odometry(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<OdometryRecord> records;
+  std::string line;
+  while (std::getline(in, line)) {
+    LaserScan scan;
+    OdometryRecord odom;
+    if (parse_carmen_line(line, scan, odom).kind == CarmenLineKind::Odometry) records.push_back(odom);
+  }
+  return records;
+}
+
+// The odometry stream: every period, in order, from 0.1 s before the first
+// scan to one scan interval after the last; at phase 0 every fifth line falls
+// on a 10 Hz scan's time and must carry that scan's own odometry.
+TEST_F(SimulatorTest, OdometryStreamHasEveryLineAndAgreesWithTheScans) {
+  SimulatorOptions o;
+  o.duration_s = 60.0;  // past 1024.2 s, where the two ways of computing a step's end first disagreed
+  o.scan_rate_hz = 10.0;
+  o.odom_rate_hz = 50.0;
+  o.odom_phase_s = 0.0;
+  run(o);
+  const std::vector<OdometryRecord> odom = read_odometry(path("sim.log"));
+  const std::vector<LaserScan> scans = read_scans(path("sim.log"));
+  // 999.9 .. 1060.1 s every 20 ms.
+  ASSERT_EQ(odom.size(), 3011u);
+  for (size_t j = 0; j < odom.size(); ++j)
+    ASSERT_NEAR(odom[j].timestamp_s, 999.9 + 0.02 * static_cast<double>(j), 1e-6) << j;
+  ASSERT_EQ(scans.size(), 601u);
+  for (size_t k = 0; k < scans.size(); ++k) {
+    const OdometryRecord& at_scan = odom[5 + 5 * k];
+    ASSERT_NEAR(at_scan.timestamp_s, scans[k].timestamp_s, 1e-6);
+    EXPECT_NEAR(at_scan.pose.x, scans[k].odometry.x, 2e-6) << k;
+    EXPECT_NEAR(at_scan.pose.y, scans[k].odometry.y, 2e-6) << k;
+    EXPECT_NEAR(std::fabs(normalize_angle(at_scan.pose.theta - scans[k].odometry.theta)), 0.0, 2e-6) << k;
+  }
+}
+
 TEST_F(SimulatorTest, LogHasOneScanPerGroundTruthPose) {
   SimulatorOptions o = short_run();
   o.beams = 181;  // odd: 1 degree spacing, both ends included
