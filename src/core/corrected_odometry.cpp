@@ -34,10 +34,23 @@ PoseWithCovariance CorrectedOdometry::at(const Pose2& odometry) const {
   const Pose2 delta = between(odometry_at_update_, odometry);
   PoseWithCovariance out;
   out.pose = compose(at_update_.pose, delta);  // T ⊕ o with T = x_k ⊕ o_k⁻¹
-  const MotionSigma s = model_.sigma(delta);
   const double c = std::cos(at_update_.pose.theta), sn = std::sin(at_update_.pose.theta);
+  // J_x Σ_k J_xᵀ: the heading's uncertainty at x_k swings the lever δ.
+  const double j[9] = {1, 0, -sn * delta.x - c * delta.y, 0, 1, c * delta.x - sn * delta.y, 0, 0, 1};
+  const PoseCovariance& k = at_update_.covariance;
+  double jk[9] = {};
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col)
+      for (int i = 0; i < 3; ++i) jk[3 * r + col] += j[3 * r + i] * k[static_cast<size_t>(3 * i + col)];
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) {
+      double v = 0;
+      for (int i = 0; i < 3; ++i) v += jk[3 * r + i] * j[3 * col + i];
+      out.covariance[static_cast<size_t>(3 * r + col)] = v;
+    }
+  // J_δ diag(σx², σy², σθ²) J_δᵀ, J_δ = diag(R(θ_k), 1).
+  const MotionSigma s = model_.sigma(delta);
   const double vx = s.x * s.x, vy = s.y * s.y;
-  out.covariance = at_update_.covariance;
   out.covariance[0] += c * c * vx + sn * sn * vy;
   out.covariance[1] += c * sn * (vx - vy);
   out.covariance[3] += c * sn * (vx - vy);

@@ -5,10 +5,13 @@
 // message. At update k the filter's pose x_k of a scan whose odometry was o_k
 // gives the correction T = x_k ⊕ o_k⁻¹ (the map frame's pose of the odometry
 // frame, ROS's map -> odom). Each later odometry pose o is then placed at
-// T ⊕ o. Its covariance is the update's (the spread of the particle set)
-// plus that of the motion model (motion_model.h) for the odometry increment
-// δ = o_k⁻¹ ⊕ o since the update, rotated from the robot frame at x_k into
-// the map frame: Σ = Σ_k + J diag(σx², σy², σθ²) Jᵀ with J = diag(R(θ_k), 1).
+// T ⊕ o = x_k ⊕ δ, δ = o_k⁻¹ ⊕ o the odometry increment since the update.
+// Its covariance propagates the update's (the spread of the particle set)
+// through the composition and adds the motion model's (motion_model.h) for δ,
+// rotated from the robot frame at x_k into the map frame:
+//   Σ = J_x Σ_k J_xᵀ + J_δ diag(σx², σy², σθ²) J_δᵀ,
+//   J_x = [1 0 -sin θ_k δx - cos θ_k δy; 0 1 cos θ_k δx - sin θ_k δy; 0 0 1],
+//   J_δ = diag(R(θ_k), 1).
 #pragma once
 
 #include <array>

@@ -32,10 +32,14 @@ TEST(CorrectedOdometry, MovesEachOdometryPoseByTheLatestCorrection) {
   EXPECT_NEAR(ahead.pose.y, 3.0, 1e-12);
   EXPECT_NEAR(ahead.pose.theta, kPi / 2, 1e-12);
   // δ = (1, 0, 0): σx = srr = 0.1 along the robot's x (the map's y),
-  // σy = 0.3 srr = 0.03 across it (the map's x), σθ = srt = 0.2.
-  EXPECT_NEAR(ahead.covariance[0], 0.01 + 0.03 * 0.03, 1e-12);
+  // σy = 0.3 srr = 0.03 across it (the map's x), σθ = srt = 0.2. And the
+  // heading's 0.001 at the update swings the 1 m lever: J_x's x-θ entry is
+  // -sin(pi/2) * 1 = -1, adding 0.001 to the map's x and -0.001 to x-θ.
+  EXPECT_NEAR(ahead.covariance[0], 0.01 + 0.03 * 0.03 + 0.001, 1e-12);
   EXPECT_NEAR(ahead.covariance[4], 0.02 + 0.1 * 0.1, 1e-12);
   EXPECT_NEAR(ahead.covariance[1], 0.0, 1e-12);
+  EXPECT_NEAR(ahead.covariance[2], -0.001, 1e-12);
+  EXPECT_NEAR(ahead.covariance[6], -0.001, 1e-12);
   EXPECT_NEAR(ahead.covariance[8], 0.001 + 0.2 * 0.2, 1e-12);
   // A turn in place: the heading moves, the position does not.
   const PoseWithCovariance turned = c.at({10.0, 0.0, 0.5});
