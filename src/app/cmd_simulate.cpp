@@ -87,7 +87,11 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--scan-rate", args->options.scan_rate_hz, "laser scans per second (e.g. 40 for a fast laser)")
       ->type_name("HZ")
       ->capture_default_str();
-  cmd->add_option("--beams", args->options.beams, "beams per scan, over 180 degrees")->capture_default_str();
+  cmd->add_option("--beams", args->options.beams, "beams per scan, over --fov-deg")->capture_default_str();
+  cmd->add_option("--fov-deg", args->options.fov_deg,
+                  "the laser's field of view, (0, 360]; other than 180 writes ROBOTLASER1 lines")
+      ->type_name("DEG")
+      ->capture_default_str();
   SimulatorOptions& o = args->options;
   cmd->add_option("--odom-rot-bias", o.odom_rot_bias_per_m,
                   "systematic odometry heading drift per metre driven, -0.1 to 0.1 "

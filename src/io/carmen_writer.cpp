@@ -19,6 +19,13 @@ void append_finite(std::string& out, double v, const char* what) {
   io_detail::append_format(out, "%.6f", v);
 }
 
+// Beam angles with 9 decimals: 6 would put the last of 1000 beams 1e-4 rad off.
+void append_angle(std::string& out, double v, const char* what) {
+  if (!std::isfinite(v)) throw std::invalid_argument(std::string("CARMEN writer: ") + what + " is not finite");
+  out += ' ';
+  io_detail::append_format(out, "%.9f", v);
+}
+
 void append_pose(std::string& out, const Pose2& p, const char* what) {
   append_finite(out, p.x, what);
   append_finite(out, p.y, what);
@@ -65,6 +72,31 @@ std::string format_flaser_line(const LaserScan& scan, const std::string& host) {
   }
   append_pose(out, compose(scan.odometry, scan.laser_offset), "laser pose");
   append_pose(out, scan.odometry, "odometry");
+  append_times(out, scan.timestamp_s, host);
+  return out;
+}
+
+std::string format_robotlaser1_line(const LaserScan& scan, double max_range_m, const std::string& host) {
+  const size_t n = scan.ranges_m.size();
+  if (n == 0) throw std::invalid_argument("format_robotlaser1_line: scan has no ranges");
+  check_host(host);
+  std::string out;
+  out.reserve(96 + n * 6);
+  out += "ROBOTLASER1 0";
+  append_angle(out, scan.start_angle_rad, "start angle");
+  append_angle(out, scan.angle_increment_rad * static_cast<double>(n - 1), "field of view");
+  append_angle(out, scan.angle_increment_rad, "angular resolution");
+  append_finite(out, max_range_m, "maximum range");
+  out += " 0.01 0 ";  // accuracy, remission mode
+  out += std::to_string(n);
+  for (float r : scan.ranges_m) {
+    out += ' ';
+    io_detail::append_format(out, "%.2f", static_cast<double>(r));
+  }
+  out += " 0";  // no remissions
+  append_pose(out, compose(scan.odometry, scan.laser_offset), "laser pose");
+  append_pose(out, scan.odometry, "robot pose");
+  out += " 0 0 0 0 0";  // laser tv, rv, safety distances, turn axis
   append_times(out, scan.timestamp_s, host);
   return out;
 }

@@ -98,6 +98,8 @@ void validate(const SimulatorOptions& o) {
   require(o.duration_s * o.scan_rate_hz <= 1e7, "duration_s * scan_rate_hz",
           "must be at most 1e7 scans", o.duration_s * o.scan_rate_hz);
   require(o.beams >= 2 && o.beams <= 100000, "beams", "must be in [2, 100000]", o.beams);
+  require(std::isfinite(o.fov_deg) && o.fov_deg > 0.0 && o.fov_deg <= 360.0, "fov_deg", "must be in (0, 360]",
+          o.fov_deg);
   require(positive(o.sensor_range_m), "sensor_range_m", "must be a positive number",
           o.sensor_range_m);
   require(positive(o.no_return_m), "no_return_m", "must be a positive number", o.no_return_m);
@@ -231,9 +233,18 @@ LaserScan make_scan(const World& world, const Pose2& truth, const Pose2& odom, d
   LaserScan scan;
   scan.timestamp_s = t;
   scan.odometry = odom;
-  scan.start_angle_rad = -0.5 * kPi;
-  // The CARMEN FLASER convention (see carmen_parser.h).
-  scan.angle_increment_rad = o.beams % 2 == 0 ? kPi / o.beams : kPi / (o.beams - 1);
+  if (o.fov_deg == 180.0) {
+    scan.start_angle_rad = -0.5 * kPi;
+    // The CARMEN FLASER convention (see carmen_parser.h).
+    scan.angle_increment_rad = o.beams % 2 == 0 ? kPi / o.beams : kPi / (o.beams - 1);
+  } else if (o.fov_deg == 360.0) {
+    scan.start_angle_rad = -kPi;
+    scan.angle_increment_rad = 2.0 * kPi / o.beams;
+  } else {
+    const double fov = o.fov_deg * kPi / 180.0;
+    scan.start_angle_rad = -0.5 * fov;
+    scan.angle_increment_rad = fov / (o.beams - 1);
+  }
   scan.ranges_m.resize(static_cast<size_t>(o.beams));
   for (int i = 0; i < o.beams; ++i) {
     const double a = truth.theta + scan.start_angle_rad + i * scan.angle_increment_rad;
@@ -345,7 +356,8 @@ SimulationSummary simulate(const SimulatorOptions& options, const std::string& l
     const double t = kStartTime + static_cast<double>(k) / options.scan_rate_hz;
     gt.push_back({t, robot.pose()});
     path.push_back(path_length);
-    log << format_flaser_line(make_scan(world, robot.pose(), odom, t, options, laser_rng))
+    const LaserScan scan = make_scan(world, robot.pose(), odom, t, options, laser_rng);
+    log << (options.fov_deg == 180.0 ? format_flaser_line(scan) : format_robotlaser1_line(scan, options.no_return_m))
         << '\n';
     if (k + 1 == scans) {
       const double driven_m = path_length;

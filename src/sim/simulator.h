@@ -17,7 +17,12 @@ struct SimulatorOptions {
   uint64_t seed = 1;
   double duration_s = 300.0;      // ~5 minutes of driving
   double scan_rate_hz = 5.0;
-  int beams = 180;                // over 180 degrees, like a SICK LMS in FLASER logs
+  int beams = 180;                // over fov_deg
+  // The laser's field of view, centred ahead: 180 writes FLASER lines (the
+  // CARMEN convention, like a SICK LMS); anything else in (0, 360] writes
+  // ROBOTLASER1 lines, beams from -fov/2 every fov/(beams - 1), or for 360
+  // every 360/beams from -180 (the last beam short of the first).
+  double fov_deg = 180.0;
   double sensor_range_m = 30.0;   // beyond this the laser returns no_return_m
   double no_return_m = 81.83;     // the value a no-return beam reads (as in the Intel log)
   double range_noise_m = 0.01;    // std of additive Gaussian range noise

@@ -12,7 +12,9 @@ scans). From them:
      50 Hz, /tf_static base_link -> laser (identity);
   C. ROS 2 mcap: the laser mounted 0.2 m ahead of base_link and upside down
      (roll pi; its scans sweep clockwise: a negative angle_increment), /odom
-     the odometry of base_link, 0.2 m behind the laser.
+     the odometry of base_link, 0.2 m behind the laser;
+  D, E. a 270-degree laser (ROS 1, /odom) and a 360-degree one (ROS 2 mcap,
+     /tf), from the simulator's ROBOTLASER1 logs (--fov-deg).
 Each converts with bag2carmen and maps with `rbpf-slam map`; its error
 (Kümmerle metric; for C against the relations moved into base_link) must be
 within 0.005 m of the log's. And the errors a user meets: no LaserScan, two of
@@ -55,16 +57,22 @@ def run(*cmd, expect=0):
 
 
 def read_log(path):
+    """Scans (time, ranges, odometry, start angle, increment) and ODOM lines of a simulator log."""
     scans, odom = [], []
     for line in open(path):
         f = line.split()
         if not f:
             continue
-        if f[0] == "FLASER":
+        if f[0] == "FLASER":  # 180 beams over 180 degrees from -90 (the simulator's default)
             n = int(f[1])
             ranges = [float(v) for v in f[2:2 + n]]
             pose = tuple(float(v) for v in f[2 + n + 3:2 + n + 6])
-            scans.append((float(f[2 + n + 6]), ranges, pose))
+            scans.append((float(f[2 + n + 6]), ranges, pose, -math.pi / 2, math.pi / n))
+        elif f[0] == "ROBOTLASER1":
+            n, b = int(f[8]), 9 + int(f[8]) + 1
+            ranges = [float(v) for v in f[9:9 + n]]
+            pose = tuple(float(v) for v in f[b + 3:b + 6])
+            scans.append((float(f[b + 11]), ranges, pose, float(f[2]), float(f[4])))
         elif f[0] == "ODOM":
             odom.append((float(f[7]), (float(f[1]), float(f[2]), float(f[3]))))
     return scans, odom
@@ -174,18 +182,17 @@ def main():
         run(BIN, "map", sim, "--out", os.path.join(tmp, "direct"), "--particles", "30", "--quiet")
         e_log = error_of(os.path.join(tmp, "direct", "trajectory.txt"), rel)
         scans, odom = read_log(sim)
-        inc = math.pi / len(scans[0][1])  # FLASER: 180 beams over 180 degrees, from -90
         print("log: %d scans, %d odometry lines, error %.4f m" % (len(scans), len(odom), e_log))
 
         # A: ROS 1, /odom.
         bag_a = os.path.join(tmp, "a.bag")
         w = BagWriter(bag_a, "ros1")
-        events = [(t, "odom", p) for t, p in odom] + [(t, "scan", (r, p)) for t, r, p in scans]
+        events = [(t, "odom", p) for t, p in odom] + [(s[0], "scan", s) for s in scans]
         for t, kind, v in sorted(events, key=lambda e: e[0]):
             if kind == "odom":
                 w.odometry(t, v)
             else:
-                w.scan("/scan", t, "base_link", v[0], -math.pi / 2, inc)
+                w.scan("/scan", t, "base_link", v[1], v[3], v[4])
         w.close()
         traj, _ = convert_and_map(tmp, bag_a, "a")
         e = error_of(traj, rel)
@@ -199,7 +206,7 @@ def main():
             if kind == "odom":
                 w.tf("/tf", t, "odom", "base_link", (v[0], v[1], 0.0), v[2])
             else:
-                w.scan("/scan", t, "laser", v[0], -math.pi / 2, inc)
+                w.scan("/scan", t, "laser", v[1], v[3], v[4])
         w.close()
         traj, _ = convert_and_map(tmp, bag_b, "b")
         e = error_of(traj, rel)
@@ -215,7 +222,7 @@ def main():
                 w.odometry(t, compose(v, inverse(mount)))
             else:
                 # Robot-frame beam i at -90 deg + i inc is laser-frame +90 deg - i inc when upside down.
-                w.scan("/scan", t, "laser", v[0], math.pi / 2, -inc)
+                w.scan("/scan", t, "laser", v[1], -v[3], -v[4])
         w.close()
         traj, out = convert_and_map(tmp, bag_c, "c")
         check("C: bag2carmen says the laser is upside down", "upside down" in out)
@@ -228,6 +235,34 @@ def main():
         e = error_of(traj, rel_base)
         check("C, ROS 2 mcap, laser 0.2 m ahead and upside down: %.4f m vs %.4f m (within 0.005)" % (e, e_log),
               abs(e - e_log) <= 0.005)
+
+        # D, E: wider lasers, 270 degrees (ROS 1, /odom) and 360 degrees (ROS 2 mcap, /tf).
+        for name, fov, kind in (("d", "270", "ros1"), ("e", "360", "mcap")):
+            wide = os.path.join(tmp, name + "_sim.clf")
+            run(BIN, "simulate", "--world", "office", "--duration", "150", "--odom-rate", "50", "--odom-phase", "0.01",
+                "--fov-deg", fov, "--beams", "360", "--out", wide)
+            wide_rel = os.path.join(tmp, name + "_sim.relations")
+            run(BIN, "map", wide, "--out", os.path.join(tmp, name + "_direct"), "--particles", "30", "--quiet")
+            e_wide = error_of(os.path.join(tmp, name + "_direct", "trajectory.txt"), wide_rel)
+            wscans, wodom = read_log(wide)
+            bag = os.path.join(tmp, name + ("_bag" if kind != "ros1" else ".bag"))
+            w = BagWriter(bag, kind)
+            if kind != "ros1":
+                w.tf("/tf_static", wscans[0][0] - 1.0, "base_link", "laser", (0.0, 0.0, 0.3), 0.0)
+            wevents = [(t, "odom", p) for t, p in wodom] + [(sc[0], "scan", sc) for sc in wscans]
+            for t, what, v in sorted(wevents, key=lambda e: e[0]):
+                if what == "odom":
+                    if kind == "ros1":
+                        w.odometry(t, v)
+                    else:
+                        w.tf("/tf", t, "odom", "base_link", (v[0], v[1], 0.0), v[2])
+                else:
+                    w.scan("/scan", t, "base_link" if kind == "ros1" else "laser", v[1], v[3], v[4])
+            w.close()
+            traj, _ = convert_and_map(tmp, bag, name)
+            e = error_of(traj, wide_rel)
+            check("%s, %s-degree scans (%s): %.4f m vs its log's %.4f m (within 0.005)" % (name.upper(), fov, kind, e, e_wide),
+                  abs(e - e_wide) <= 0.005)
 
         # The errors a user meets.
         def fails_with(bag, text, *options):

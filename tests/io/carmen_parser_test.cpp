@@ -398,6 +398,27 @@ TEST(CarmenWriter, FlaserLineExactText) {
             "FLASER 2 1.00 2.35 1.500000 -2.000000 0.000000 1.000000 -2.000000 0.000000 3.250000 sim 3.250000");
 }
 
+TEST(CarmenWriter, RobotLaser1LineRoundTripsAnyFieldOfView) {
+  LaserScan s;
+  s.timestamp_s = 1000.25;
+  s.odometry = {1.0, -2.0, 0.5};
+  s.laser_offset = {0.2, 0.0, 0.0};
+  s.start_angle_rad = -kPi;  // 360 degrees: 4 beams every 90
+  s.angle_increment_rad = kPi / 2;
+  s.ranges_m = {1.0f, 2.5f, 81.83f, 0.25f};
+  const std::string text = format_robotlaser1_line(s, 81.83);
+  EXPECT_EQ(text.substr(0, 70), "ROBOTLASER1 0 -3.141592654 4.712388980 1.570796327 81.830000 0.01 0 4 ");
+  const Parsed p = parse(text);
+  ASSERT_EQ(p.line.kind, CarmenLineKind::Laser) << p.line.error;
+  EXPECT_EQ(p.scan.ranges_m, s.ranges_m);
+  EXPECT_EQ(p.scan.start_angle_rad, f32(-kPi));
+  EXPECT_EQ(p.scan.angle_increment_rad, f32(kPi / 2));
+  EXPECT_NEAR(p.scan.odometry.theta, 0.5, 1e-6);
+  EXPECT_NEAR(p.scan.laser_offset.x, 0.2, 1e-5);
+  EXPECT_NEAR(p.scan.laser_offset.y, 0.0, 1e-5);
+  EXPECT_NEAR(p.scan.timestamp_s, 1000.25, 1e-6);
+}
+
 TEST(CarmenWriter, RoundTripThroughTheParser) {
   for (const int n : {180, 181, 361}) {
     LaserScan s;
