@@ -202,6 +202,26 @@ TEST_F(SimulatorTest, OdometryStreamHasEveryLineAndAgreesWithTheScans) {
   }
 }
 
+// Other fields of view: ROBOTLASER1 lines with their own start and increment.
+TEST_F(SimulatorTest, WiderLasersWriteRobotLaser1Lines) {
+  for (const double fov : {270.0, 360.0}) {
+    SimulatorOptions o = short_run();
+    o.fov_deg = fov;
+    o.beams = 360;
+    run(o, "wide" + std::to_string(static_cast<int>(fov)));
+    const std::vector<LaserScan> scans = read_scans(path("wide" + std::to_string(static_cast<int>(fov)) + ".log"));
+    ASSERT_EQ(scans.size(), 101u);
+    const double want_start = fov == 360.0 ? -kPi : -0.75 * kPi;
+    const double want_inc = fov == 360.0 ? 2 * kPi / 360 : 1.5 * kPi / 359;
+    EXPECT_NEAR(scans[0].start_angle_rad, want_start, 1e-6) << fov;
+    EXPECT_NEAR(scans[0].angle_increment_rad, want_inc, 1e-7) << fov;
+    EXPECT_EQ(scans[0].ranges_m.size(), 360u);
+  }
+  SimulatorOptions bad = short_run();
+  bad.fov_deg = 400.0;
+  EXPECT_THROW(run(bad, "bad"), std::invalid_argument);
+}
+
 TEST_F(SimulatorTest, LogHasOneScanPerGroundTruthPose) {
   SimulatorOptions o = short_run();
   o.beams = 181;  // odd: 1 degree spacing, both ends included
