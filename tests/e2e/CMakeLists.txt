@@ -61,12 +61,18 @@ add_test(NAME odometry_stream_test
 set_tests_properties(odometry_stream_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # tools/bag2carmen (host Python on the rosbags package): bags that rosbags
-# itself writes from the simulated office convert and map like the CARMEN log.
+# itself writes from the simulated office convert and map like the CARMEN log
+# (and one through LCM into live); the Intel log as a bag maps like the log.
 # A host tool: not run under a cross build's emulator.
 if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME bag_test
            COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
                    ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_test.py ${cli_binary}
                    ${PROJECT_SOURCE_DIR}/tools/bag2carmen)
-  set_tests_properties(bag_test PROPERTIES LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 900)
+  set_tests_properties(bag_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
+  add_test(NAME bag_dataset_test
+           COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
+                   ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_dataset_test.py ${cli_binary}
+                   ${PROJECT_SOURCE_DIR}/tools/bag2carmen ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bag_dataset_test PROPERTIES LABELS "e2e;dataset" SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
