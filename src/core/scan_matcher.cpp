@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "core/beam_score.h"
-#include "core/beam_score_f32.h"
 
 namespace rbpf {
 
@@ -52,17 +51,9 @@ ScoreAndLikelihood ScanMatcher::evaluate(const GridMap& map, const Pose2& robot_
   double score = 0.0, log_likelihood = 0.0;
   int matched = 0;
   const size_t n = scan.matched.size();
-  // The armhf build searches in float (core/beam_score_f32.h); the sums stay double.
-  const bool in_float = kMatchInSinglePrecision && beam_f32_covers(window);
-  float d2_f32[kChunk];
   for (size_t i0 = 0; i0 < n; i0 += kChunk) {
     const size_t m = std::min(kChunk, n - i0);
-    if (in_float) {
-      beam_best_d2_f32(map, frame, scan.matched.data() + i0, m, d2_f32);
-      for (size_t j = 0; j < m; ++j) d2[j] = d2_f32[j];
-    } else {
-      beam_best_d2(map, frame, window, scan.matched.data() + i0, m, d2);
-    }
+    beam_best_d2(map, frame, window, scan.matched.data() + i0, m, d2);
     for (size_t j = 0; j < m; ++j) {
       if (d2[j] != kNone) {
         score += score_exp(-d2[j] * inv_sigma);

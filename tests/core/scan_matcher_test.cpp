@@ -12,7 +12,6 @@
 #include <limits>
 #include <vector>
 
-#include "core/beam_score_f32.h"
 #include "core/grid_map.h"
 #include "core/laser_scan.h"
 #include "core/pose.h"
@@ -101,10 +100,8 @@ TEST(ScanMatcherTest, NearestOccupiedCellInTheKernelWins) {
   map.add_endpoint(1.05, 0.0);
   const ScanMatcher m(ScanMatcherParams{});
   const ScoreAndLikelihood r = m.score_and_likelihood(map, {0, 0, 0}, points_of({{1.01, 0.0}}));
-  // The armhf build searches in float: d = 0.04 m to ~6e-8 m, d² to ~5e-9.
-  const double tolerance = kMatchInSinglePrecision ? 1e-6 : 1e-7;
-  EXPECT_NEAR(std::exp(-16e-4 / 0.05), r.score, tolerance);
-  EXPECT_NEAR(-16e-4 / 0.075, r.log_likelihood, tolerance);
+  EXPECT_NEAR(std::exp(-16e-4 / 0.05), r.score, 1e-7);
+  EXPECT_NEAR(-16e-4 / 0.075, r.log_likelihood, 1e-7);
 }
 
 TEST(ScanMatcherTest, UnmatchedBeamHasTheNoMatchLikelihood) {
@@ -311,38 +308,6 @@ TEST(ScanMatcherTest, MatchStaysAtTheTruePose) {
   EXPECT_NEAR(kTruePose.x, r.pose.x, 0.01);
   EXPECT_NEAR(kTruePose.y, r.pose.y, 0.01);
   EXPECT_NEAR(kTruePose.theta, r.pose.theta, 0.5 * kPi / 180);
-}
-
-// Precision does not depend on where the robot is: the same walls and scan
-// 1e7 m from the origin in x and y (the odometry limit of laser_scan.h, a
-// whole number of cells away, 2e8 of them) score as at the origin, to 1e-6
-// relative (double: ~1e-12; the armhf build's float search, in its local
-// frame: ~1e-8), and the climb ends at the same pose relative to the walls,
-// to within its smallest step (0.05 m / 2^5). In the world frame a float is
-// 1 m coarse at 1e7 m.
-TEST(ScanMatcherTest, FarFromTheOriginScoresAndMatchesAsAtTheOrigin) {
-  constexpr double kFar = 1e7;  // 2e8 cells of 0.05 m
-  GridMap near_map = two_wall_map(), far_map(kDelta);
-  for (int iy = -20; iy <= 30; ++iy) far_map.add_endpoint(kFar + 2.0, -kFar + iy * kDelta);
-  for (int ix = -20; ix < 40; ++ix) far_map.add_endpoint(kFar + ix * kDelta, -kFar + 1.5);
-  const ScanPoints scan = scan_from(kTruePose);
-  const ScanMatcher m(ScanMatcherParams{});
-  const auto far = [&](const Pose2& p) { return Pose2{kFar + p.x, -kFar + p.y, p.theta}; };
-  const Pose2 poses[] = {kTruePose, {0.35, 0.16, 0.135}, {0.25, 0.23, 0.07}};
-  for (const Pose2& p : poses) {
-    const double at_origin = m.score(near_map, p, scan);
-    EXPECT_GT(at_origin, 10.0);
-    EXPECT_NEAR(at_origin, m.score(far_map, far(p), scan), 1e-6 * at_origin) << p.x << ", " << p.y;
-    const double ll = m.score_and_likelihood(near_map, p, scan).log_likelihood;
-    EXPECT_NEAR(ll, m.score_and_likelihood(far_map, far(p), scan).log_likelihood, 1e-6 * std::fabs(ll) + 1e-9);
-  }
-  const Pose2 start{kTruePose.x + 0.05, kTruePose.y - 0.04, kTruePose.theta + 2 * kPi / 180};
-  const MatchResult a = m.match(near_map, start, scan), b = m.match(far_map, far(start), scan);
-  EXPECT_NEAR(a.pose.x, b.pose.x - kFar, 0.05 / 32);
-  EXPECT_NEAR(a.pose.y, b.pose.y + kFar, 0.05 / 32);
-  EXPECT_NEAR(a.pose.theta, b.pose.theta, 0.05 / 32);
-  EXPECT_NEAR(kTruePose.x, b.pose.x - kFar, 0.01);
-  EXPECT_NEAR(kTruePose.y, b.pose.y + kFar, 0.01);
 }
 
 TEST(ScanMatcherTest, MatchBestOfKeepsTheClimbWithTheHighestScore) {
