@@ -70,41 +70,54 @@ double search_cells(const Search& q, const BeamPoint& b, double ex, double ey, i
 
 const GridMap::Tile kNoTile{};  // all empty: stands in for a tile never written
 
-// A 3x3 window as the search reads it: the centre cell and the distance
-// between its rows (kTileSize in a tile, 3 in a gathered copy).
+// A 3x3 window as the search reads it: rows[r] points at the cell
+// (ix - 1, iy - 1 + r), the first of that row's three cells, which are
+// consecutive: in their tile, or in a gathered copy where the row crosses a
+// tile border in x.
 struct Window3 {
-  const MapCell* centre;
-  int stride;
+  const MapCell* rows[3];
 };
 
-// The 3x3 window around cell (ix, iy). Inside one tile it is read in place;
-// across a tile border (about 1 beam in 4 with 16-cell tiles) its nine cells
-// are copied into `g` from at most four tiles, one lookup each, instead of
-// nine lookups. A tile never written reads as empty cells.
+// The 3x3 window around cell (ix, iy), read in place wherever its rows do not
+// cross a tile border in x: inside one tile (about 3 beams in 4 with 16-cell
+// tiles), or across a border in y only (each row in its own tile). Rows across
+// a border in x (1 beam in 8) are copied into `g` (3 cells a row) from their
+// two tiles; every tile is looked up once. A tile never written reads as
+// empty cells.
 inline Window3 window3(const GridMap& map, int ix, int iy, MapCell* g) {
+  constexpr int kBits = GridMap::kTileBits, kSize = GridMap::kTileSize;
   const int lx = ix & kMask, ly = iy & kMask;
   if (window_in_tile(lx, ly, 1)) {
     const GridMap::Tile* t = map.tile_of(ix, iy);
-    return {(t ? t : &kNoTile)->cells + (ly << GridMap::kTileBits) + lx, GridMap::kTileSize};
+    const MapCell* first = (t ? t : &kNoTile)->cells + ((ly - 1) << kBits) + lx - 1;
+    return {{first, first + kSize, first + 2 * kSize}};
   }
   const bool split_x = lx == 0 || lx == kMask, split_y = ly == 0 || ly == kMask;
-  const GridMap::Tile* t00 = map.tile_of(ix - 1, iy - 1);
-  const GridMap::Tile* t01 = split_x ? map.tile_of(ix + 1, iy - 1) : t00;
-  const GridMap::Tile* t10 = split_y ? map.tile_of(ix - 1, iy + 1) : t00;
-  const GridMap::Tile* t11 = split_y ? (split_x ? map.tile_of(ix + 1, iy + 1) : t10) : t01;
-  const int tx0 = (ix - 1) >> GridMap::kTileBits, ty0 = (iy - 1) >> GridMap::kTileBits;
-  for (int dy = -1; dy <= 1; ++dy) {
-    const int cy = iy + dy;
-    const bool lower = (cy >> GridMap::kTileBits) == ty0;
-    for (int dx = -1; dx <= 1; ++dx) {
-      const int cx = ix + dx;
-      const bool left = (cx >> GridMap::kTileBits) == tx0;
-      const GridMap::Tile* t = lower ? (left ? t00 : t01) : (left ? t10 : t11);
-      g[(dy + 1) * 3 + dx + 1] =
-          t ? t->cells[((cy & kMask) << GridMap::kTileBits) | (cx & kMask)] : MapCell{};
+  const GridMap::Tile* lower_left = map.tile_of(ix - 1, iy - 1);
+  const GridMap::Tile* upper_left = split_y ? map.tile_of(ix - 1, iy + 1) : lower_left;
+  const GridMap::Tile* lower_right = split_x ? map.tile_of(ix + 1, iy - 1) : lower_left;
+  const GridMap::Tile* upper_right = split_x ? (split_y ? map.tile_of(ix + 1, iy + 1) : lower_right) : upper_left;
+  const int tx0 = (ix - 1) >> kBits, ty0 = (iy - 1) >> kBits;
+  Window3 w;
+  for (int r = 0; r < 3; ++r) {
+    const int cy = iy - 1 + r;
+    const bool lower = (cy >> kBits) == ty0;
+    const GridMap::Tile* left = lower ? lower_left : upper_left;
+    const int row = (cy & kMask) << kBits;
+    if (!split_x) {
+      w.rows[r] = (left ? left : &kNoTile)->cells + row + ((ix - 1) & kMask);
+      continue;
     }
+    const GridMap::Tile* right = lower ? lower_right : upper_right;
+    MapCell* copy = g + 3 * r;
+    for (int c = 0; c < 3; ++c) {
+      const int cx = ix - 1 + c;
+      const GridMap::Tile* t = (cx >> kBits) == tx0 ? left : right;
+      copy[c] = t ? t->cells[row | (cx & kMask)] : MapCell{};
+    }
+    w.rows[r] = copy;
   }
-  return {g + 4, 3};
+  return w;
 }
 
 // The nearest occupied cell's d² in the (2k+1)² window of cell (ix, iy),
@@ -124,13 +137,28 @@ inline double window_min(const Search& q, const MapCell* centre, int stride, int
   return best;
 }
 
+// window_min for kernel_size 1, the window read through window3.
+inline double window3_min(const Search& q, const Window3& w, double ex, double ey, int ix, int iy) {
+  double best = kNone;
+  for (int dy = -1; dy <= 1; ++dy) {
+    const MapCell* row = w.rows[dy + 1] + 1;  // the centre column
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (row[dx].hits == 0) continue;
+      const double mx = (ix + dx) * q.delta + row[dx].mean_x * q.unit - ex;
+      const double my = (iy + dy) * q.delta + row[dx].mean_y * q.unit - ey;
+      best = std::min(best, mx * mx + my * my);
+    }
+  }
+  return best;
+}
+
 // The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy).
 inline double search(const Search& q, const BeamPoint& b, double ex, double ey, int ix, int iy) {
   const int k = q.w.kernel_size;
   if (!q.w.free_cell_check && k == 1) {  // the default window, read through window3
     MapCell g[9];
     const Window3 w = window3(q.map, ix, iy, g);
-    return window_min(q, w.centre, w.stride, 1, ex, ey, ix, iy);
+    return window3_min(q, w, ex, ey, ix, iy);
   }
   const int lx = ix & kMask, ly = iy & kMask;
   if (!q.w.free_cell_check && window_in_tile(lx, ly, k)) {  // a larger window inside one tile
@@ -276,8 +304,8 @@ void window_pair(const Search& q, const double* ex, const double* ey, const int*
   }
   V best = splat(kNone);
   for (int dy = -1; dy <= 1; ++dy) {
-    const MapCell* ri = wi.centre + dy * wi.stride;
-    const MapCell* rj = wj.centre + dy * wj.stride;
+    const MapCell* ri = wi.rows[dy + 1] + 1;
+    const MapCell* rj = wj.rows[dy + 1] + 1;
     for (int dx = -1; dx <= 1; ++dx) {
       V mean_x, mean_y, empty;
       cell_lanes(ri[dx], rj[dx], mean_x, mean_y, empty);

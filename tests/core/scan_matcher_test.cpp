@@ -310,6 +310,37 @@ TEST(ScanMatcherTest, MatchStaysAtTheTruePose) {
   EXPECT_NEAR(kTruePose.theta, r.pose.theta, 0.5 * kPi / 180);
 }
 
+// Precision does not depend on where the robot is: the same walls and scan
+// 1e7 m from the origin in x and y (the odometry limit of laser_scan.h, a
+// whole number of cells away, 2e8 of them) score as at the origin, to 1e-9
+// per beam, and the climb ends at the same pose relative to the walls. (A
+// single-precision search must compute in a local frame to pass: floats are
+// 1 m apart at 1e7 m.)
+TEST(ScanMatcherTest, FarFromTheOriginScoresAndMatchesAsAtTheOrigin) {
+  constexpr double kFar = 1e7;  // 2e8 cells of 0.05 m
+  GridMap near_map = two_wall_map(), far_map(kDelta);
+  for (int iy = -20; iy <= 30; ++iy) far_map.add_endpoint(kFar + 2.0, -kFar + iy * kDelta);
+  for (int ix = -20; ix < 40; ++ix) far_map.add_endpoint(kFar + ix * kDelta, -kFar + 1.5);
+  const ScanPoints scan = scan_from(kTruePose);
+  const ScanMatcher m(ScanMatcherParams{});
+  const auto far = [&](const Pose2& p) { return Pose2{kFar + p.x, -kFar + p.y, p.theta}; };
+  const Pose2 poses[] = {kTruePose, {0.35, 0.16, 0.135}, {0.25, 0.23, 0.07}};
+  for (const Pose2& p : poses) {
+    const double at_origin = m.score(near_map, p, scan);
+    EXPECT_GT(at_origin, 10.0);
+    EXPECT_NEAR(at_origin, m.score(far_map, far(p), scan), 1e-9 * 270) << p.x << ", " << p.y;
+    EXPECT_NEAR(m.score_and_likelihood(near_map, p, scan).log_likelihood,
+                m.score_and_likelihood(far_map, far(p), scan).log_likelihood, 1e-9 * 270);
+  }
+  const Pose2 start{kTruePose.x + 0.05, kTruePose.y - 0.04, kTruePose.theta + 2 * kPi / 180};
+  const MatchResult a = m.match(near_map, start, scan), b = m.match(far_map, far(start), scan);
+  EXPECT_NEAR(a.pose.x, b.pose.x - kFar, 1e-6);
+  EXPECT_NEAR(a.pose.y, b.pose.y + kFar, 1e-6);
+  EXPECT_NEAR(a.pose.theta, b.pose.theta, 1e-9);
+  EXPECT_NEAR(kTruePose.x, b.pose.x - kFar, 0.01);
+  EXPECT_NEAR(kTruePose.y, b.pose.y + kFar, 0.01);
+}
+
 TEST(ScanMatcherTest, MatchBestOfKeepsTheClimbWithTheHighestScore) {
   const GridMap map = two_wall_map();
   const ScanPoints scan = scan_from(kTruePose);
