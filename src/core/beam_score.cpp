@@ -31,10 +31,11 @@ struct Search {
   double delta;      // cell size [m]
   double inv_delta;  // 1 / delta, as GridMap::world_to_cell has it
   double unit;       // metres per fixed-point unit of a cell mean
+  GridMap::TileLookup tiles;
 };
 
 Search search_of(const GridMap& map, const BeamFrame& f, const BeamWindow& w) {
-  return {map, f, w, map.delta_m(), 1.0 / map.delta_m(), map.mean_unit_m()};
+  return {map, f, w, map.delta_m(), 1.0 / map.delta_m(), map.mean_unit_m(), map.tile_lookup()};
 }
 
 // The window around tile-local cell (lx, ly) lies in that one tile.
@@ -84,19 +85,19 @@ struct Window3 {
 // a border in x (1 beam in 8) are copied into `g` (3 cells a row) from their
 // two tiles; every tile is looked up once. A tile never written reads as
 // empty cells.
-inline Window3 window3(const GridMap& map, int ix, int iy, MapCell* g) {
+inline Window3 window3(const GridMap::TileLookup tile_of, int ix, int iy, MapCell* g) {
   constexpr int kBits = GridMap::kTileBits, kSize = GridMap::kTileSize;
   const int lx = ix & kMask, ly = iy & kMask;
   if (window_in_tile(lx, ly, 1)) {
-    const GridMap::Tile* t = map.tile_of(ix, iy);
+    const GridMap::Tile* t = tile_of(ix, iy);
     const MapCell* first = (t ? t : &kNoTile)->cells + ((ly - 1) << kBits) + lx - 1;
     return {{first, first + kSize, first + 2 * kSize}};
   }
   const bool split_x = lx == 0 || lx == kMask, split_y = ly == 0 || ly == kMask;
-  const GridMap::Tile* lower_left = map.tile_of(ix - 1, iy - 1);
-  const GridMap::Tile* upper_left = split_y ? map.tile_of(ix - 1, iy + 1) : lower_left;
-  const GridMap::Tile* lower_right = split_x ? map.tile_of(ix + 1, iy - 1) : lower_left;
-  const GridMap::Tile* upper_right = split_x ? (split_y ? map.tile_of(ix + 1, iy + 1) : lower_right) : upper_left;
+  const GridMap::Tile* lower_left = tile_of(ix - 1, iy - 1);
+  const GridMap::Tile* upper_left = split_y ? tile_of(ix - 1, iy + 1) : lower_left;
+  const GridMap::Tile* lower_right = split_x ? tile_of(ix + 1, iy - 1) : lower_left;
+  const GridMap::Tile* upper_right = split_x ? (split_y ? tile_of(ix + 1, iy + 1) : lower_right) : upper_left;
   const int tx0 = (ix - 1) >> kBits, ty0 = (iy - 1) >> kBits;
   Window3 w;
   for (int r = 0; r < 3; ++r) {
@@ -157,7 +158,7 @@ inline double search(const Search& q, const BeamPoint& b, double ex, double ey, 
   const int k = q.w.kernel_size;
   if (!q.w.free_cell_check && k == 1) {  // the default window, read through window3
     MapCell g[9];
-    const Window3 w = window3(q.map, ix, iy, g);
+    const Window3 w = window3(q.tiles, ix, iy, g);
     return window3_min(q, w, ex, ey, ix, iy);
   }
   const int lx = ix & kMask, ly = iy & kMask;
@@ -329,6 +330,7 @@ void lanes_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
   int ix[kBlock], iy[kBlock];
   Window3 win[kBlock];
   MapCell gathered[kBlock][9];  // the copies of windows across tile borders
+  const GridMap::TileLookup tiles = q.tiles;
   for (size_t i0 = 0; i0 < n; i0 += kBlock) {
     const BeamPoint* b = beams + i0;
     double* o = out + i0;
@@ -338,7 +340,7 @@ void lanes_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
       for (size_t i = 0; i < m; ++i) o[i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
       continue;
     }
-    for (size_t i = 0; i < m; ++i) win[i] = window3(q.map, ix[i], iy[i], gathered[i]);
+    for (size_t i = 0; i < m; ++i) win[i] = window3(tiles, ix[i], iy[i], gathered[i]);
     size_t i = 0;
     for (; i + 2 <= m; i += 2) window_pair(q, ex, ey, ix, iy, i, i + 1, win[i], win[i + 1], o);
     if (i < m) window_pair(q, ex, ey, ix, iy, i, i, win[i], win[i], o);

@@ -101,6 +101,28 @@ class GridMap {
     return b->tiles[((ty & (kBlockSize - 1)) << kBlockBits) | (tx & (kBlockSize - 1))].get();
   }
 
+  // tile_of as a value: the block index's bounds and pointer copied once, for
+  // a search that looks up many tiles of a map it does not change (and whose
+  // stores the compiler cannot prove leave the map's members alone).
+  struct TileLookup {
+    int block_x0, block_y0;
+    unsigned blocks_w, blocks_h;
+    const std::shared_ptr<Block>* blocks;
+    const Tile* operator()(int ix, int iy) const {
+      const int tx = ix >> kTileBits, ty = iy >> kTileBits;
+      const unsigned bx = static_cast<unsigned>((tx >> kBlockBits) - block_x0);
+      const unsigned by = static_cast<unsigned>((ty >> kBlockBits) - block_y0);
+      if (bx >= blocks_w || by >= blocks_h) return nullptr;
+      const Block* b = blocks[static_cast<size_t>(by) * blocks_w + bx].get();
+      if (!b) return nullptr;
+      return b->tiles[((ty & (kBlockSize - 1)) << kBlockBits) | (tx & (kBlockSize - 1))].get();
+    }
+  };
+  TileLookup tile_lookup() const {
+    return {block_x0_, block_y0_, static_cast<unsigned>(blocks_w_), static_cast<unsigned>(blocks_h_),
+            blocks_.data()};
+  }
+
   // Records a laser endpoint at world (x, y): hits += 1, running mean updated.
   void add_endpoint(double x, double y);
 
