@@ -171,21 +171,11 @@ inline double search(const Search& q, const BeamPoint& b, double ex, double ey, 
   return search_cells(q, b, ex, ey, ix, iy);
 }
 
-// Endpoints and their cells for beams [0, m), scalar.
-void endpoints_scalar(const Search& q, const BeamPoint* b, size_t m, double* ex, double* ey,
-                      int* ix, int* iy) {
-  const double c = q.f.c, s = q.f.s;
-  for (size_t i = 0; i < m; ++i) {
-    const double x = q.f.x + c * b[i].x - s * b[i].y;
-    const double y = q.f.y + s * b[i].x + c * b[i].y;
-    ex[i] = x;
-    ey[i] = y;
-    ix[i] = q.map.world_to_cell(x);
-    iy[i] = q.map.world_to_cell(y);
-  }
+// The endpoint of beam b in the world.
+inline void endpoint(const Search& q, const BeamPoint& b, double& x, double& y) {
+  x = q.f.x + q.f.c * b.x - q.f.s * b.y;
+  y = q.f.y + q.f.s * b.x + q.f.c * b.y;
 }
-
-constexpr size_t kBlock = 64;  // beams per block: the endpoints of a block stay in L1
 
 // The two window searches as objects, so that scalar_all inlines them.
 constexpr auto kSearch = [](const Search& q, const BeamPoint& b, double ex, double ey, int ix,
@@ -193,22 +183,32 @@ constexpr auto kSearch = [](const Search& q, const BeamPoint& b, double ex, doub
 constexpr auto kSearchCells = [](const Search& q, const BeamPoint& b, double ex, double ey,
                                  int ix, int iy) { return search_cells(q, b, ex, ey, ix, iy); };
 
-// Every beam's endpoint, then its window with `window_search` (kSearch or
-// kSearchCells), one beam at a time.
+// Each beam's endpoint, then its window with `window_search` (kSearch or
+// kSearchCells), one beam at a time: without vector lanes there is nothing
+// to stage in blocks (on armhf, staging cost 5% of all instructions).
 template <typename WindowSearch>
 void scalar_all(const Search& q, const BeamPoint* beams, size_t n, double* out,
                 WindowSearch window_search) {
-  double ex[kBlock], ey[kBlock];
-  int ix[kBlock], iy[kBlock];
-  for (size_t i0 = 0; i0 < n; i0 += kBlock) {
-    const BeamPoint* b = beams + i0;
-    const size_t m = std::min(kBlock, n - i0);
-    endpoints_scalar(q, b, m, ex, ey, ix, iy);
-    for (size_t i = 0; i < m; ++i) out[i0 + i] = window_search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
+  for (size_t i = 0; i < n; ++i) {
+    double x, y;
+    endpoint(q, beams[i], x, y);
+    out[i] = window_search(q, beams[i], x, y, q.map.world_to_cell(x), q.map.world_to_cell(y));
   }
 }
 
 #if RBPF_BEAM_SSE2 || RBPF_BEAM_NEON
+constexpr size_t kBlock = 64;  // beams per block: the endpoints of a block stay in L1
+
+// Endpoints and their cells for beams [0, m), scalar.
+void endpoints_scalar(const Search& q, const BeamPoint* b, size_t m, double* ex, double* ey,
+                      int* ix, int* iy) {
+  for (size_t i = 0; i < m; ++i) {
+    endpoint(q, b[i], ex[i], ey[i]);
+    ix[i] = q.map.world_to_cell(ex[i]);
+    iy[i] = q.map.world_to_cell(ey[i]);
+  }
+}
+
 // Two-lane double vectors, one beam per lane.
 #if RBPF_BEAM_SSE2
 using V = __m128d;

@@ -10,13 +10,14 @@
 //     d² = (cx δ + mx u - ex)² + (cy δ + my u - ey)²,
 // every sum evaluated left to right as written.
 //
-// Each call works in blocks of 64 beams: first every endpoint and its cell
-// floor(e / δ + 1/2) (GridMap::world_to_cell), then each beam's window search.
-// For kernel_size 1 without the free-cell check (the defaults) a window lies
-// in one tile for about 3 beams in 4 (16-cell tiles) and is read in place;
-// one across a tile border is first copied out of its (at most four) tiles,
-// one lookup each. The SIMD versions put one beam in each of two vector
-// lanes: the endpoints two at a time, then the windows in pairs, computing
+// For each beam: its endpoint and its cell floor(e / δ + 1/2)
+// (GridMap::world_to_cell), then its window search. For kernel_size 1
+// without the free-cell check (the defaults) a window is read in place as
+// three row pointers wherever its rows do not cross a tile border in x (7
+// beams in 8 with 16-cell tiles); a row that does is copied out of its two
+// tiles, each tile looked up once. The SIMD versions work in blocks of 64
+// beams and put one beam in each of two vector lanes: the endpoints two at a
+// time, then the windows in pairs, computing
 // every cell of the window and masking the empty ones instead of branching;
 // other windows take the scalar search. Each lane does the same IEEE double
 // operations in the same order as the scalar code, and the nearest cell is a
