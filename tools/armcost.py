@@ -48,8 +48,8 @@ ARMHF = "arm-linux-gnueabihf"
 
 # Function-name patterns (demangled) of each phase, first match wins.
 PHASES = [
-    ("matching: window search", r"scalar_all|window_min|window3|search_cells|lanes_all|window_pair"),
-    ("matching: endpoints", r"endpoints_"),
+    ("matching: endpoints and window search", r"scalar_all|window_min|window3|search_cells|lanes_all|window_pair"),
+    ("matching: endpoints (SIMD builds)", r"endpoints_"),
     ("matching: score sums and climb", r"ScanMatcher::|beam_best_d2|score_exp|gaussian_proposal"),
     ("loop search and graph", r"CorrelativeMatcher|LoopCloser|PoseGraph|Eigen::"),
     ("map update", r"GridMap::|integrate|OccupancyGrid::add_ray|make_scan_points"),
