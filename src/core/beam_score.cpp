@@ -153,14 +153,17 @@ inline double window3_min(const Search& q, const Window3& w, double ex, double e
   return best;
 }
 
+// The default window's search (kernel_size 1, no free-cell check).
+inline double search3(const Search& q, double ex, double ey, int ix, int iy) {
+  MapCell g[9];
+  const Window3 w = window3(q.tiles, ix, iy, g);
+  return window3_min(q, w, ex, ey, ix, iy);
+}
+
 // The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy).
 inline double search(const Search& q, const BeamPoint& b, double ex, double ey, int ix, int iy) {
   const int k = q.w.kernel_size;
-  if (!q.w.free_cell_check && k == 1) {  // the default window, read through window3
-    MapCell g[9];
-    const Window3 w = window3(q.tiles, ix, iy, g);
-    return window3_min(q, w, ex, ey, ix, iy);
-  }
+  if (!q.w.free_cell_check && k == 1) return search3(q, ex, ey, ix, iy);  // the default window
   const int lx = ix & kMask, ly = iy & kMask;
   if (!q.w.free_cell_check && window_in_tile(lx, ly, k)) {  // a larger window inside one tile
     const GridMap::Tile* t = q.map.tile_of(ix, iy);
@@ -177,14 +180,16 @@ inline void endpoint(const Search& q, const BeamPoint& b, double& x, double& y) 
   y = q.f.y + q.f.s * b.x + q.f.c * b.y;
 }
 
-// The two window searches as objects, so that scalar_all inlines them.
+// The window searches as objects, so that scalar_all inlines them.
 constexpr auto kSearch = [](const Search& q, const BeamPoint& b, double ex, double ey, int ix,
                             int iy) { return search(q, b, ex, ey, ix, iy); };
+constexpr auto kSearch3 = [](const Search& q, const BeamPoint&, double ex, double ey, int ix,
+                             int iy) { return search3(q, ex, ey, ix, iy); };
 constexpr auto kSearchCells = [](const Search& q, const BeamPoint& b, double ex, double ey,
                                  int ix, int iy) { return search_cells(q, b, ex, ey, ix, iy); };
 
-// Each beam's endpoint, then its window with `window_search` (kSearch or
-// kSearchCells), one beam at a time: without vector lanes there is nothing
+// Each beam's endpoint, then its window with `window_search` (kSearch,
+// kSearch3 or kSearchCells), one beam at a time: without vector lanes there is nothing
 // to stage in blocks (on armhf, staging cost 5% of all instructions).
 template <typename WindowSearch>
 void scalar_all(const Search& q, const BeamPoint* beams, size_t n, double* out,
@@ -194,6 +199,12 @@ void scalar_all(const Search& q, const BeamPoint* beams, size_t n, double* out,
     endpoint(q, beams[i], x, y);
     out[i] = window_search(q, beams[i], x, y, q.map.world_to_cell(x), q.map.world_to_cell(y));
   }
+}
+
+// The scalar path: the default window's search chosen once, not per beam.
+void scalar_beams(const Search& q, const BeamPoint* beams, size_t n, double* out) {
+  if (q.w.kernel_size == 1 && !q.w.free_cell_check) scalar_all(q, beams, n, out, kSearch3);
+  else scalar_all(q, beams, n, out, kSearch);
 }
 
 #if RBPF_BEAM_SSE2 || RBPF_BEAM_NEON
@@ -363,13 +374,13 @@ void beam_best_d2(const GridMap& map, const BeamFrame& frame, const BeamWindow& 
 #if RBPF_BEAM_SSE2 || RBPF_BEAM_NEON
   lanes_all(search_of(map, frame, window), beams, n, out);
 #else
-  scalar_all(search_of(map, frame, window), beams, n, out, kSearch);
+  scalar_beams(search_of(map, frame, window), beams, n, out);
 #endif
 }
 
 void beam_best_d2_scalar(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                          const BeamPoint* beams, size_t n, double* out) {
-  scalar_all(search_of(map, frame, window), beams, n, out, kSearch);
+  scalar_beams(search_of(map, frame, window), beams, n, out);
 }
 
 void beam_best_d2_reference(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
