@@ -192,12 +192,12 @@ constexpr auto kSearchCells = [](const Search& q, const BeamPoint& b, double ex,
 // kSearch3 or kSearchCells), one beam at a time: without vector lanes there is nothing
 // to stage in blocks (on armhf, staging cost 5% of all instructions).
 template <typename WindowSearch>
-void scalar_all(const Search& search, const BeamPoint* beams, size_t n, double* out,
+void scalar_all(const Search& shared, const BeamPoint* beams, size_t n, double* out,
                 WindowSearch window_search) {
   // A local copy: `out` cannot point into it, so the frame, the cell size and
   // the tile index stay in registers instead of being reloaded after every
   // store of a result.
-  const Search q = search;
+  const Search q = shared;
   for (size_t i = 0; i < n; ++i) {
     double x, y;
     endpoint(q, beams[i], x, y);
