@@ -85,8 +85,9 @@ def emulator(board):
         s = os.path.join(ROOT, "build-sysroot", "armhf")
         libs = ":".join(["/usr/%s/lib" % ARMHF, "%s/lib/%s" % (s, ARMHF), "%s/usr/lib/%s" % (s, ARMHF)])
         return ["qemu-arm", "-L", "/usr/" + ARMHF, "-cpu", "cortex-a9", "-E", "LD_LIBRARY_PATH=" + libs]
-    # The Atom N550 (Bonnell): Conroe's instruction set with MOVBE, as tools/cross-test.sh runs it.
-    return ["qemu-x86_64", "-cpu", "Conroe,+movbe"]
+    # The Atom N550 is a 64-bit Bonnell: QEMU's N270 (Bonnell, 32-bit) with long mode. The CPU
+    # model matters to the count where glibc picks a routine by CPUID (memcpy, memset).
+    return ["qemu-x86_64", "-cpu", "n270,+lm"]
 
 
 def count(board, log, particles, preset, tmp, mode=None):
@@ -154,7 +155,7 @@ def main():
     lines = []
     w = lines.append
     w("Counted by `tools/armcost.py` on %s, commit `%s`: the first %d lines of the Intel log, `--threads 1`, "
-      "under `qemu-arm -cpu cortex-a9` (armhf) and `qemu-x86_64 -cpu Conroe,+movbe` (atom), with "
+      "under `qemu-arm -cpu cortex-a9` (armhf) and `qemu-x86_64 -cpu n270,+lm` (atom: a Bonnell with long mode), with "
       "`../shared/armcost/count.sh`. Per particle update: instructions / (updates x N); marginal: the "
       "difference between N = %d and N = %d runs per update and extra particle. GMapping: upstream "
       "openslam_gmapping on armhf, the same slice and N (`../shared/armcost/README.md`; 6.03 M for "
