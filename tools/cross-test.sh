@@ -72,4 +72,23 @@ run=("${emulator[@]}" "$scratch/root/usr/bin/rbpf-slam")
 "${run[@]}" simulate --out "$scratch/sim/office.clf" --duration 60 > /dev/null
 "${run[@]}" map "$scratch/sim/office.clf" --out "$scratch/map" --particles 8 --seed 1
 "${run[@]}" eval --relations "$scratch/sim/office.relations" "$scratch/map/trajectory.txt"
+# Across architectures (issue #18): the same run by the host build (tools/build.sh)
+# gives the same trajectory, byte for byte today (every beam-search path does the
+# same IEEE double operations); should a build ever differ, its error must stay
+# within 0.005 m of the host's (a changed last bit grows into a different run of the filter).
+host=build/src/app/rbpf-slam
+if [ -x "$host" ]; then
+  "$host" map "$scratch/sim/office.clf" --out "$scratch/host" --particles 8 --seed 1 > /dev/null
+  error() { "$host" eval --relations "$scratch/sim/office.relations" "$1" | awk '/translational error/ { print $3 }'; }
+  e_board=$(error "$scratch/map/trajectory.txt") e_host=$(error "$scratch/host/trajectory.txt")
+  if cmp -s "$scratch/map/trajectory.txt" "$scratch/host/trajectory.txt"; then
+    echo "cross-architecture: $target and the host give identical trajectories ($e_board m)"
+  else
+    echo "cross-architecture: $target $e_board m, host $e_host m (trajectories differ)"
+    awk -v a="$e_board" -v b="$e_host" 'BEGIN { d = a - b; exit !(d <= 0.005 && d >= -0.005) }' ||
+      { echo "FAIL: $target maps more than 0.005 m off the host" >&2; exit 1; }
+  fi
+else
+  echo "cross-architecture: no host build at $host to compare with (tools/build.sh)"
+fi
 phase "done: $deb"
