@@ -296,7 +296,8 @@ bot_core::planar_lidar_t laser(int64_t utime) {
 // Waits until `pred` holds (the receive thread runs on its own).
 template <class Pred>
 bool eventually(Pred pred) {
-  for (int i = 0; i < 200 && !pred(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // Up to 10 s: under qemu on a loaded machine a loopback round trip has taken over 2 s.
+  for (int i = 0; i < 1000 && !pred(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   return pred();
 }
 
@@ -471,6 +472,15 @@ TEST(LcmLoopbackTest, RobotPoseFollowsEveryOdometryMessage) {
   std::thread rx_thread([&] {
     while (!stop) rx.handleTimeout(20);
   });
+  // Stopped and joined however the test leaves (a failed ASSERT returns early).
+  struct Joiner {
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    ~Joiner() {
+      stop = true;
+      if (thread.joinable()) thread.join();
+    }
+  } joiner{stop, rx_thread};
   lcm::LCM tx(url);
   bot_core::pose_t p = odometry(1000000, 10.0);
   tx.publish("POSE", &p);  // before any correction: nothing published
