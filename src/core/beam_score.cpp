@@ -40,8 +40,27 @@ Search search_of(const GridMap& map, const BeamFrame& f, const BeamWindow& w) {
 
 // The window around tile-local cell (lx, ly) lies in that one tile.
 inline bool window_in_tile(int lx, int ly, int k) {
-  return lx >= k && ly >= k && lx <= kMask - k && ly <= kMask - k;
+  const int inner = kMask - 2 * k;  // it does where k <= l <= kMask - k in x and y
+  return inner >= 0 && static_cast<unsigned>(lx - k) <= static_cast<unsigned>(inner) &&
+         static_cast<unsigned>(ly - k) <= static_cast<unsigned>(inner);
 }
+
+// The last tile looked up: consecutive beams of a scan mostly end in the same
+// tile, and comparing its coordinates is cheaper than the block index lookup.
+struct TileCache {
+  int tx = std::numeric_limits<int>::min();  // no tile: ix >> kTileBits is never this
+  int ty = 0;
+  const GridMap::Tile* tile = nullptr;
+  const GridMap::Tile* operator()(const GridMap::TileLookup& tiles, int ix, int iy) {
+    const int x = ix >> GridMap::kTileBits, y = iy >> GridMap::kTileBits;
+    if (x != tx || y != ty) {
+      tx = x;
+      ty = y;
+      tile = tiles(ix, iy);
+    }
+    return tile;
+  }
+};
 
 // The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy),
 // one GridMap::cell() per cell: the plainest form of the rule, which every
@@ -84,12 +103,13 @@ struct Window3 {
 // tiles), or across a border in y only (each row in its own tile). Rows across
 // a border in x (1 beam in 8) are copied into `g` (3 cells a row) from their
 // two tiles; every tile is looked up once. A tile never written reads as
-// empty cells.
-inline Window3 window3(const GridMap::TileLookup tile_of, int ix, int iy, MapCell* g) {
+// empty cells. `cache` serves the window's tile where it lies in one.
+inline Window3 window3(const GridMap::TileLookup tile_of, TileCache& cache, int ix, int iy,
+                       MapCell* g) {
   constexpr int kBits = GridMap::kTileBits, kSize = GridMap::kTileSize;
   const int lx = ix & kMask, ly = iy & kMask;
   if (window_in_tile(lx, ly, 1)) {
-    const GridMap::Tile* t = tile_of(ix, iy);
+    const GridMap::Tile* t = cache(tile_of, ix, iy);
     const MapCell* first = (t ? t : &kNoTile)->cells + ((ly - 1) << kBits) + lx - 1;
     return {{first, first + kSize, first + 2 * kSize}};
   }
@@ -138,15 +158,20 @@ inline double window_min(const Search& q, const MapCell* centre, int stride, int
   return best;
 }
 
-// window_min for kernel_size 1, the window read through window3.
+// window_min for kernel_size 1, the window read through window3. The cell
+// centres (ix + d) δ are computed once per beam, not per occupied cell, from
+// double(ix) + d (exact: the same numbers as double(ix + d)).
 inline double window3_min(const Search& q, const Window3& w, double ex, double ey, int ix, int iy) {
+  const double fx = ix, fy = iy;
+  const double cx[3] = {(fx - 1.0) * q.delta, fx * q.delta, (fx + 1.0) * q.delta};
+  const double cy[3] = {(fy - 1.0) * q.delta, fy * q.delta, (fy + 1.0) * q.delta};
   double best = kNone;
-  for (int dy = -1; dy <= 1; ++dy) {
-    const MapCell* row = w.rows[dy + 1] + 1;  // the centre column
-    for (int dx = -1; dx <= 1; ++dx) {
-      if (row[dx].hits == 0) continue;
-      const double mx = (ix + dx) * q.delta + row[dx].mean_x * q.unit - ex;
-      const double my = (iy + dy) * q.delta + row[dx].mean_y * q.unit - ey;
+  for (int r = 0; r < 3; ++r) {
+    const MapCell* row = w.rows[r];
+    for (int c = 0; c < 3; ++c) {
+      if (row[c].hits == 0) continue;
+      const double mx = cx[c] + row[c].mean_x * q.unit - ex;
+      const double my = cy[r] + row[c].mean_y * q.unit - ey;
       best = std::min(best, mx * mx + my * my);
     }
   }
@@ -154,16 +179,16 @@ inline double window3_min(const Search& q, const Window3& w, double ex, double e
 }
 
 // The default window's search (kernel_size 1, no free-cell check).
-inline double search3(const Search& q, double ex, double ey, int ix, int iy) {
+inline double search3(const Search& q, TileCache& cache, double ex, double ey, int ix, int iy) {
   MapCell g[9];
-  const Window3 w = window3(q.tiles, ix, iy, g);
+  const Window3 w = window3(q.tiles, cache, ix, iy, g);
   return window3_min(q, w, ex, ey, ix, iy);
 }
 
-// The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy).
+// The window search for a beam whose endpoint (ex, ey) is in cell (ix, iy),
+// for windows other than the default one (search3).
 inline double search(const Search& q, const BeamPoint& b, double ex, double ey, int ix, int iy) {
   const int k = q.w.kernel_size;
-  if (!q.w.free_cell_check && k == 1) return search3(q, ex, ey, ix, iy);  // the default window
   const int lx = ix & kMask, ly = iy & kMask;
   if (!q.w.free_cell_check && window_in_tile(lx, ly, k)) {  // a larger window inside one tile
     const GridMap::Tile* t = q.map.tile_of(ix, iy);
@@ -181,27 +206,30 @@ inline void endpoint(const Search& q, const BeamPoint& b, double& x, double& y) 
 }
 
 // The window searches as objects, so that scalar_all inlines them.
-constexpr auto kSearch = [](const Search& q, const BeamPoint& b, double ex, double ey, int ix,
-                            int iy) { return search(q, b, ex, ey, ix, iy); };
-constexpr auto kSearch3 = [](const Search& q, const BeamPoint&, double ex, double ey, int ix,
-                             int iy) { return search3(q, ex, ey, ix, iy); };
-constexpr auto kSearchCells = [](const Search& q, const BeamPoint& b, double ex, double ey,
-                                 int ix, int iy) { return search_cells(q, b, ex, ey, ix, iy); };
+constexpr auto kSearch = [](const Search& q, TileCache&, const BeamPoint& b, double ex,
+                            double ey, int ix, int iy) { return search(q, b, ex, ey, ix, iy); };
+constexpr auto kSearch3 = [](const Search& q, TileCache& cache, const BeamPoint&, double ex,
+                             double ey, int ix, int iy) { return search3(q, cache, ex, ey, ix, iy); };
+constexpr auto kSearchCells = [](const Search& q, TileCache&, const BeamPoint& b, double ex,
+                                 double ey, int ix, int iy) {
+  return search_cells(q, b, ex, ey, ix, iy);
+};
 
 // Each beam's endpoint, then its window with `window_search` (kSearch,
 // kSearch3 or kSearchCells), one beam at a time: without vector lanes there is nothing
 // to stage in blocks (on armhf, staging cost 5% of all instructions).
+// `q` must be a local of the caller's (not reachable through `out`), so that
+// the frame, the cell size and the tile index stay in registers instead of
+// being reloaded after every store of a result.
 template <typename WindowSearch>
-void scalar_all(const Search& shared, const BeamPoint* beams, size_t n, double* out,
+void scalar_all(const Search& q, const BeamPoint* beams, size_t n, double* out,
                 WindowSearch window_search) {
-  // A local copy: `out` cannot point into it, so the frame, the cell size and
-  // the tile index stay in registers instead of being reloaded after every
-  // store of a result.
-  const Search q = shared;
+  TileCache cache;
   for (size_t i = 0; i < n; ++i) {
     double x, y;
     endpoint(q, beams[i], x, y);
-    out[i] = window_search(q, beams[i], x, y, q.map.world_to_cell(x), q.map.world_to_cell(y));
+    out[i] = window_search(q, cache, beams[i], x, y, q.map.world_to_cell(x),
+                           q.map.world_to_cell(y));
   }
 }
 
@@ -346,6 +374,7 @@ void lanes_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
   Window3 win[kBlock];
   MapCell gathered[kBlock][9];  // the copies of windows across tile borders
   const GridMap::TileLookup tiles = q.tiles;
+  TileCache cache;
   for (size_t i0 = 0; i0 < n; i0 += kBlock) {
     const BeamPoint* b = beams + i0;
     double* o = out + i0;
@@ -355,7 +384,7 @@ void lanes_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
       for (size_t i = 0; i < m; ++i) o[i] = search(q, b[i], ex[i], ey[i], ix[i], iy[i]);
       continue;
     }
-    for (size_t i = 0; i < m; ++i) win[i] = window3(tiles, ix[i], iy[i], gathered[i]);
+    for (size_t i = 0; i < m; ++i) win[i] = window3(tiles, cache, ix[i], iy[i], gathered[i]);
     size_t i = 0;
     for (; i + 2 <= m; i += 2) window_pair(q, ex, ey, ix, iy, i, i + 1, win[i], win[i + 1], o);
     if (i < m) window_pair(q, ex, ey, ix, iy, i, i, win[i], win[i], o);
@@ -376,20 +405,24 @@ const char* const kBeamScoreIsa = "scalar";
 void beam_best_d2(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                   const BeamPoint* beams, size_t n, double* out) {
 #if RBPF_BEAM_SSE2 || RBPF_BEAM_NEON
-  lanes_all(search_of(map, frame, window), beams, n, out);
+  const Search q = search_of(map, frame, window);
+  lanes_all(q, beams, n, out);
 #else
-  scalar_beams(search_of(map, frame, window), beams, n, out);
+  const Search q = search_of(map, frame, window);
+  scalar_beams(q, beams, n, out);
 #endif
 }
 
 void beam_best_d2_scalar(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                          const BeamPoint* beams, size_t n, double* out) {
-  scalar_beams(search_of(map, frame, window), beams, n, out);
+  const Search q = search_of(map, frame, window);
+  scalar_beams(q, beams, n, out);
 }
 
 void beam_best_d2_reference(const GridMap& map, const BeamFrame& frame, const BeamWindow& window,
                             const BeamPoint* beams, size_t n, double* out) {
-  scalar_all(search_of(map, frame, window), beams, n, out, kSearchCells);
+  const Search q = search_of(map, frame, window);
+  scalar_all(q, beams, n, out, kSearchCells);
 }
 
 }  // namespace rbpf

@@ -89,17 +89,7 @@ class GridMap {
 
   // The tile holding cell (ix, iy); nullptr where nothing was recorded. Its
   // cell (ix, iy) is cells[((iy & (kTileSize-1)) << kTileBits) | (ix & (kTileSize-1))].
-  const Tile* tile_of(int ix, int iy) const {
-    const int tx = ix >> kTileBits, ty = iy >> kTileBits;
-    const int bx = (tx >> kBlockBits) - block_x0_;
-    const int by = (ty >> kBlockBits) - block_y0_;
-    if (static_cast<unsigned>(bx) >= static_cast<unsigned>(blocks_w_) ||
-        static_cast<unsigned>(by) >= static_cast<unsigned>(blocks_h_))
-      return nullptr;
-    const Block* b = blocks_[static_cast<size_t>(by) * blocks_w_ + bx].get();
-    if (!b) return nullptr;
-    return b->tiles[((ty & (kBlockSize - 1)) << kBlockBits) | (tx & (kBlockSize - 1))].get();
-  }
+  const Tile* tile_of(int ix, int iy) const { return tile_lookup()(ix, iy); }
 
   // tile_of as a value: the block index's bounds and pointer copied once, for
   // a search that looks up many tiles of a map it does not change (and whose

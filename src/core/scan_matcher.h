@@ -18,7 +18,10 @@
 //
 // match() climbs the score from the motion-model sample: it tries ±lstep in x
 // and y and ±astep in θ, moves to the best neighbour while the score improves,
-// and halves the steps when it stops improving, `iterations` times. It never
+// and halves the steps when it stops improving, `iterations` times. A
+// neighbour's beams are scored only until the rest could no longer lift it
+// above the best score of its step (each beam adds at most 1): the same climb
+// as scoring every neighbour in full, for fewer beams scored. It never
 // fails: "no match" is a score of 0, and the caller keeps the prior pose when
 // the score is not above minimum_score. match_best_of() climbs from each of
 // several starts and keeps the highest score: a climber that starts outside

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -339,6 +340,89 @@ TEST(ScanMatcherTest, FarFromTheOriginScoresAndMatchesAsAtTheOrigin) {
   EXPECT_NEAR(a.pose.theta, b.pose.theta, 1e-9);
   EXPECT_NEAR(kTruePose.x, b.pose.x - kFar, 0.01);
   EXPECT_NEAR(kTruePose.y, b.pose.y + kFar, 0.01);
+}
+
+// The climb as scan_matcher.h states it, every neighbour scored in full with
+// score(): match() stops scoring a neighbour once it cannot win, and must end
+// where this ends, with the same score and the same number of poses scored.
+MatchResult reference_climb(const ScanMatcherParams& p, const GridMap& map, const Pose2& initial,
+                            const ScanPoints& scan) {
+  const ScanMatcher m(p);
+  MatchResult r;
+  Pose2 current = initial;
+  double current_score = m.score(map, current, scan);
+  r.evaluations = 1;
+  double best_score = -1.0, lstep = p.lstep_m, astep = p.astep_rad;
+  int refinements = 0, came_by = -1;
+  do {
+    if (best_score >= current_score) {
+      ++refinements;
+      lstep *= 0.5;
+      astep *= 0.5;
+      came_by = -1;
+    }
+    best_score = current_score;
+    Pose2 best = current;
+    int best_move = -1;
+    const Pose2 moves[6] = {{lstep, 0, 0}, {-lstep, 0, 0}, {0, -lstep, 0},
+                            {0, lstep, 0}, {0, 0, astep},  {0, 0, -astep}};
+    for (int i = 0; i < 6; ++i) {
+      if (came_by >= 0 && i == (came_by ^ 1)) continue;
+      const Pose2 c{current.x + moves[i].x, current.y + moves[i].y, current.theta + moves[i].theta};
+      const double sc = m.score(map, c, scan);
+      ++r.evaluations;
+      if (sc > current_score) {
+        current_score = sc;
+        best = c;
+        best_move = i;
+      }
+    }
+    current = best;
+    came_by = best_move;
+  } while (current_score > best_score || refinements < p.iterations);
+  r.pose = {current.x, current.y, normalize_angle(current.theta)};
+  r.score = best_score;
+  return r;
+}
+
+// On walls whose cell means scatter within their cells, a scan with beams
+// that match nothing, and 125 starts up to 0.15 m and 0.1 rad off: every climb
+// equals the reference bit for bit.
+TEST(ScanMatcherTest, MatchEqualsTheClimbThatScoresEveryNeighbourInFull) {
+  GridMap map(kDelta);
+  uint32_t state = 12345;
+  const auto jitter = [&state] {  // in [-0.02, 0.02] m
+    state = state * 1664525u + 1013904223u;
+    return (static_cast<double>(state >> 8) / (1u << 24) - 0.5) * 0.04;
+  };
+  for (int iy = -20; iy <= 30; ++iy) map.add_endpoint(2.0 + jitter(), iy * kDelta + jitter());
+  for (int ix = -20; ix < 40; ++ix) map.add_endpoint(ix * kDelta + jitter(), 1.5 + jitter());
+  ScanPoints scan = scan_from(kTruePose);
+  for (int i = 0; i < 40; ++i) scan.matched.push_back({-3.0, -3.0 + 0.1 * i, 0.0, 0.0});  // nothing there
+  for (const ScanMatcherParams& p : {ScanMatcherParams{}, [] {
+         ScanMatcherParams q;
+         q.kernel_size = 2;
+         q.iterations = 3;
+         return q;
+       }()}) {
+    const ScanMatcher m(p);
+    int moved = 0;
+    for (int a = -2; a <= 2; ++a)
+      for (int b = -2; b <= 2; ++b)
+        for (int c = -2; c <= 2; ++c) {
+          const Pose2 start{kTruePose.x + 0.075 * a, kTruePose.y + 0.06 * b,
+                            kTruePose.theta + 0.05 * c};
+          const MatchResult want = reference_climb(p, map, start, scan);
+          const MatchResult got = m.match(map, start, scan);
+          EXPECT_EQ(want.pose.x, got.pose.x) << a << " " << b << " " << c;
+          EXPECT_EQ(want.pose.y, got.pose.y) << a << " " << b << " " << c;
+          EXPECT_EQ(want.pose.theta, got.pose.theta) << a << " " << b << " " << c;
+          EXPECT_EQ(want.score, got.score) << a << " " << b << " " << c;
+          EXPECT_EQ(want.evaluations, got.evaluations) << a << " " << b << " " << c;
+          moved += want.pose.x != start.x || want.pose.y != start.y;
+        }
+    EXPECT_GT(moved, 100);  // the climbs went somewhere
+  }
 }
 
 TEST(ScanMatcherTest, MatchBestOfKeepsTheClimbWithTheHighestScore) {
