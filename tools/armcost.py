@@ -48,9 +48,11 @@ ARMHF = "arm-linux-gnueabihf"
 
 # Function-name patterns (demangled) of each phase, first match wins.
 PHASES = [
-    ("matching: endpoints and window search", r"scalar_all|window_min|window3|search_cells|lanes_all|window_pair"),
+    # beam_best_d2 holds the scalar path inlined (the SIMD paths stay in their own functions)
+    ("matching: endpoints and window search",
+     r"scalar_all|window_min|window3|search_cells|lanes_all|window_pair|beam_best_d2"),
     ("matching: endpoints (SIMD builds)", r"endpoints_"),
-    ("matching: score sums and climb", r"ScanMatcher::|beam_best_d2|score_exp|gaussian_proposal"),
+    ("matching: score sums and climb", r"ScanMatcher::|ClimbScorer|score_exp|gaussian_proposal"),
     ("loop search and graph", r"CorrelativeMatcher|LoopCloser|PoseGraph|Eigen::"),
     ("map update", r"GridMap::|integrate|OccupancyGrid::add_ray|make_scan_points"),
     ("log parsing", r"parse_carmen|Record::|CarmenReader|LineSource|from_chars|strto"),
