@@ -181,6 +181,18 @@ def main():
         with open(bag_a, "rb") as src, open(truncated, "wb") as dst:
             dst.write(src.read()[: os.path.getsize(bag_a) // 2])
         fails_with(truncated, "cannot read it")
+        # Every scan after the odometry ends: an error, and no output left behind.
+        late = os.path.join(tmp, "late.bag")
+        w = BagWriter(late, "ros1")
+        w.odometry(1000.0, (0.0, 0.0, 0.0))
+        w.odometry(1001.0, (0.1, 0.0, 0.0))
+        w.scan("/scan", 1005.0, "base_link", [1.0] * 10, 0.0, 0.1)
+        w.close()
+        late_lcm = os.path.join(tmp, "late.lcmlog")
+        fails_with(late, "no scan lies within the odometry's time span", "--lcm", late_lcm)
+        left = [f for f in (os.path.join(tmp, "x.clf"), os.path.join(tmp, "x.clf.partial"), late_lcm)
+                if os.path.exists(f)]
+        check("a failed conversion leaves no output (%s)" % (", ".join(left) or "none left"), not left)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print("%d failure(s)" % failures)
