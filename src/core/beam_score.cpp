@@ -158,20 +158,17 @@ inline double window_min(const Search& q, const MapCell* centre, int stride, int
   return best;
 }
 
-// window_min for kernel_size 1, the window read through window3. The cell
-// centres (ix + d) δ are computed once per beam, not per occupied cell, from
-// double(ix) + d (exact: the same numbers as double(ix + d)).
+// window_min for kernel_size 1, the window read through window3. (The cell
+// centres are computed per occupied cell: once per beam costs more on armhf,
+// most windows having few occupied cells; docs/BOARDS.md.)
 inline double window3_min(const Search& q, const Window3& w, double ex, double ey, int ix, int iy) {
-  const double fx = ix, fy = iy;
-  const double cx[3] = {(fx - 1.0) * q.delta, fx * q.delta, (fx + 1.0) * q.delta};
-  const double cy[3] = {(fy - 1.0) * q.delta, fy * q.delta, (fy + 1.0) * q.delta};
   double best = kNone;
   for (int r = 0; r < 3; ++r) {
     const MapCell* row = w.rows[r];
     for (int c = 0; c < 3; ++c) {
       if (row[c].hits == 0) continue;
-      const double mx = cx[c] + row[c].mean_x * q.unit - ex;
-      const double my = cy[r] + row[c].mean_y * q.unit - ey;
+      const double mx = (ix + c - 1) * q.delta + row[c].mean_x * q.unit - ex;
+      const double my = (iy + r - 1) * q.delta + row[c].mean_y * q.unit - ey;
       best = std::min(best, mx * mx + my * my);
     }
   }
