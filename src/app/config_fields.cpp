@@ -94,6 +94,7 @@ const std::vector<Field>& fields() {
       {"loop_min_correction_rad", &SlamConfig::loop_min_correction_rad, "or turns more [rad]"},
       {"loop_confirm_m", &SlamConfig::loop_confirm_m, "a larger correction needs the next search within [m]"},
       {"loop_confirm_rad", &SlamConfig::loop_confirm_rad, "and within [rad]"},
+      {"refine_rounds", &SlamConfig::refine_rounds, "end of run: rounds of matching each update's scan on the finished map (0: off)"},
   };
   return table;
 }

@@ -113,6 +113,7 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                  {"resampling", s.phases.resampling_s},
                  {"map_update", s.phases.map_update_s}};
   const LoopStats& ls = pipeline_.loop_closer().stats();
+  const RefinementStats& refinement = pipeline_.refinement();
   j["loop_closure"] = {{"enabled", config_.loop_closure},
                        {"searches", ls.searches},
                        {"found", ls.found},
@@ -122,12 +123,19 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                        {"rejected_unconfirmed", ls.rejected_unconfirmed},
                        {"capped", ls.capped},
                        {"optimisations", ls.optimisations},
-                       {"corrections", s.rebases},
+                       {"corrections", ls.corrections},
                        {"time_s", {{"search", ls.search_s},
                                    {"max_search", ls.max_search_s},
                                    {"optimise", ls.optimise_s},
                                    {"max_optimise", ls.max_optimise_s},
-                                   {"rebuild", s.phases.rebase_s}}}};
+                                   {"rebuild", s.phases.rebase_s - refinement.rebuild_s}}}};
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const RefinementRound& r : refinement.rounds)
+    rounds.push_back({{"mean_move_m", r.mean_move_m}, {"max_move_m", r.max_move_m}, {"mean_turn_rad", r.mean_turn_rad}});
+  // Done at the end of the run: a periodic save has none (rounds_done 0).
+  j["refinement"] = {{"rounds_asked", config_.refine_rounds}, {"rounds_done", refinement.rounds.size()},
+                     {"out_of_memory", refinement_out_of_memory_}, {"rounds", rounds},
+                     {"time_s", {{"match", refinement.match_s}, {"rebuild", refinement.rebuild_s}}}};
   nlohmann::json closures = nlohmann::json::array();
   for (const LoopClosure& c : pipeline_.loop_closer().closures())
     closures.push_back({{"update", c.update}, {"anchor_update", c.anchor_update}, {"score", c.score},
@@ -264,6 +272,21 @@ void MappingSession::finish(const std::string& out_dir, const nlohmann::json& so
                  "max_odometry_jump_m = %g m, each taken as a discontinuity (no motion); if the "
                  "robot moves that far between scans, raise max_odometry_jump_m\n",
                  fs.odometry_jumps, fs.scans, config_.max_odometry_jump_m);
+  // The path refinement (SlamPipeline::finish) before the last save: the
+  // final trajectory and map are the refined ones, the periodic saves not.
+  if (out_of_memory_.empty()) {
+    try {
+      pipeline_.finish();
+    } catch (const std::bad_alloc&) {
+      // rebase() allocates everything before it changes a particle: the path
+      // is that of the rounds done so far, and the outputs are written from it.
+      refinement_out_of_memory_ = true;
+      std::fprintf(stderr, "warning: out of memory in the path refinement after %zu of %d rounds; "
+                           "the outputs are those of the rounds done\n",
+                   pipeline_.refinement().rounds.size(), config_.refine_rounds);
+      release_free_memory();
+    }
+  }
   final_ = true;
   write_outputs(out_dir, source_summary);
   if (publisher_ && map_written_) {

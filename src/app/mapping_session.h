@@ -79,6 +79,7 @@ class MappingSession {
   std::vector<size_t> rss_trace_;  // RSS at each memory-trace sample
   static constexpr size_t kOutOfMemoryTextBytes = 128;
   std::string out_of_memory_;  // capacity reserved up front
+  bool refinement_out_of_memory_ = false;
   bool map_written_ = false;
   size_t saves_ = 0;
   bool final_ = false;

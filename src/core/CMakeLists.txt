@@ -21,6 +21,7 @@ add_library(rbpf_core STATIC
   time_offset_fit.cpp
   corrected_odometry.cpp
   loop_closer.cpp
+  path_refinement.cpp
   slam_pipeline.cpp
 )
 target_link_libraries(rbpf_core PUBLIC rbpf_types)

@@ -74,7 +74,7 @@ struct FilterStats {
   size_t odometry_jumps = 0;           // odometry moved > max_odometry_jump_m between scans
   size_t updates = 0;      // filter updates (the first scan included)
   size_t resamplings = 0;
-  size_t rebases = 0;      // loop-closure corrections applied (rebase)
+  size_t rebases = 0;      // rebase() calls: loop-closure corrections and path-refinement rounds
   size_t unmatched = 0;    // particle updates where the score stayed <= minimum_score
   size_t score_evaluations = 0;  // poses scored by the particles' climbs: the matching's cost, load-free
   size_t guard_searches = 0;         // updates where TrackingGuard searched

@@ -130,6 +130,7 @@ std::vector<std::string> SlamConfig::validate() const {
                                 {"loop_confirm_m", loop_confirm_m}, {"loop_confirm_rad", loop_confirm_rad}})
     require(e, finite_non_negative(v) && v <= 100.0, name, "in [0, 100]", v);
   require(e, finite_positive(loop_max_residual), "loop_max_residual", "> 0", loop_max_residual);
+  require(e, refine_rounds >= 0 && refine_rounds <= 1000, "refine_rounds", "in [0, 1000]", refine_rounds);
   return e;
 }
 
@@ -163,6 +164,7 @@ void apply_preset(const std::string& name, SlamConfig& c) {
   c.no_return_free_range_m = 0.0;  // GMapping skips readings beyond its max range
   c.loop_closure = false;
   c.tracking_guard = false;
+  c.refine_rounds = 0;
 }
 
 }  // namespace rbpf

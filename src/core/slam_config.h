@@ -144,6 +144,12 @@ struct SlamConfig {
   double loop_confirm_m = 0.3;
   double loop_confirm_rad = 0.03;
 
+  // --- path refinement (path_refinement.h: at the end of the run) ----------------
+  // Rounds of matching every update's scan against the finished map, the map
+  // rebuilt after each (0: off). Measured on the three logs, seeds 0-4
+  // (docs/LOOP-CLOSURE.md, section 8): each round gains less; 10 ~ 1 s on Intel.
+  int refine_rounds = 10;
+
   // Returns one message per bad value ("particles must be >= 1, got 0"); empty if valid.
   std::vector<std::string> validate() const;
 };

@@ -8,13 +8,13 @@
 namespace rbpf {
 
 SlamPipeline::SlamPipeline(const SlamConfig& config)
-    : loop_closure_(config.loop_closure), filter_(config), loops_(config) {}
+    : config_(config), filter_(config), loops_(config) {}
 
 bool SlamPipeline::process(const LaserScan& scan) {
   corrected_ = false;
   const auto t0 = std::chrono::steady_clock::now();
   if (!filter_.process(scan)) return false;
-  if (loop_closure_ && !filter_.particles().empty()) {
+  if (config_.loop_closure && !filter_.particles().empty()) {
     const std::vector<const TrajectoryNode*> path = lineage(filter_.particles()[filter_.best_index()].node.get());
     if (const auto poses = loops_.on_update(path)) {
       filter_.rebase(*poses);
@@ -24,6 +24,26 @@ bool SlamPipeline::process(const LaserScan& scan) {
   }
   max_update_s_ = std::max(max_update_s_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return true;
+}
+
+void SlamPipeline::finish() {
+  if (finished_) return;
+  finished_ = true;
+  using Clock = std::chrono::steady_clock;
+  for (int r = 0; r < config_.refine_rounds; ++r) {
+    if (filter_.failed() || filter_.particles().empty()) return;
+    const Particle& best = filter_.particles()[filter_.best_index()];
+    const std::vector<const TrajectoryNode*> path = lineage(best.node.get());
+    if (path.size() < 2) return;
+    RefinementRound round;
+    const auto t0 = Clock::now();
+    const std::vector<Pose2> poses = refine_path_once(path, best.map, config_, filter_.threads(), &round);
+    const auto t1 = Clock::now();
+    filter_.rebase(poses);
+    refinement_.match_s += std::chrono::duration<double>(t1 - t0).count();
+    refinement_.rebuild_s += std::chrono::duration<double>(Clock::now() - t1).count();
+    refinement_.rounds.push_back(round);
+  }
 }
 
 }  // namespace rbpf

@@ -1,13 +1,15 @@
 // SlamPipeline: what `map` and `live` drive, one scan at a time: the particle
 // filter (the local estimate) and, after each of its updates, the loop-closing
 // back-end (LoopCloser), whose corrections the filter goes on from
-// (ParticleFilter::rebase). No I/O, no printing: the app layer turns what it
+// (ParticleFilter::rebase); at the end of the run, the path refinement
+// (path_refinement.h). No I/O, no printing: the app layer turns what it
 // reports into files and messages.
 #pragma once
 
 #include <vector>
 
 #include "core/loop_closer.h"
+#include "core/path_refinement.h"
 #include "core/particle_filter.h"
 #include "core/slam_config.h"
 
@@ -23,6 +25,13 @@ class SlamPipeline {
   // Returns true when the scan caused a filter update. Throws what the filter
   // throws (std::bad_alloc leaves it read-only, as ParticleFilter says).
   bool process(const LaserScan& scan);
+  // The end of the run: refine_rounds rounds of the path refinement on the
+  // best path, each followed by a rebase on the refined poses, so that the
+  // trajectory and the map are the refined ones. Once; a no-op after that, with
+  // refine_rounds = 0, or when the filter has failed() or holds no path.
+  // std::bad_alloc leaves the filter failed(), as rebase() says.
+  void finish();
+  const RefinementStats& refinement() const { return refinement_; }
   // Whether the latest update moved the path by a loop closure.
   bool corrected() const { return corrected_; }
   // The longest update: the filter's, its loop search, optimisation and rebase together [s].
@@ -35,11 +44,13 @@ class SlamPipeline {
   std::vector<LoopClosure> take_new_closures() { return loops_.take_new_closures(); }
 
  private:
-  bool loop_closure_;
+  SlamConfig config_;
   ParticleFilter filter_;
   LoopCloser loops_;
   bool corrected_ = false;
   double max_update_s_ = 0.0;
+  bool finished_ = false;
+  RefinementStats refinement_;
 };
 
 }  // namespace rbpf

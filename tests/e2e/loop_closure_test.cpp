@@ -40,12 +40,12 @@ TEST(LoopClosure, TheBigLoopClosesOnlyWithTheBackEnd) {
   const test::PipelineResult off = test::map_and_evaluate(world.log(), world.relations(), config(false, 0));
   const test::PipelineResult on = test::map_and_evaluate(world.log(), world.relations(), config(true, 0));
   std::printf("big-loop: filter alone %.4f m, with the back-end %.4f m (%zu closures accepted, %zu corrections)\n",
-              off.eval.trans_m.mean, on.eval.trans_m.mean, on.loops.accepted, on.stats.rebases);
+              off.eval.trans_m.mean, on.eval.trans_m.mean, on.loops.accepted, on.loops.corrections);
   EXPECT_EQ(0u, off.loops.searches);
   EXPECT_GT(off.eval.trans_m.mean, 0.12);  // measured 0.22: the hall drawn twice, ~2.6 m apart
   EXPECT_LT(on.eval.trans_m.mean, 0.08);   // measured 0.044
   EXPECT_GE(on.loops.accepted, 1u);
-  EXPECT_GE(on.stats.rebases, 1u);
+  EXPECT_GE(on.loops.corrections, 1u);
   EXPECT_EQ(on.eval.matched, on.eval.relations);
 }
 
@@ -53,7 +53,7 @@ TEST(LoopClosure, TheBackEndGivesTheSameResultForAnyThreadCount) {
   const BigLoop world;
   const test::PipelineResult one = test::map_and_evaluate(world.log(), world.relations(), config(true, 1));
   const test::PipelineResult three = test::map_and_evaluate(world.log(), world.relations(), config(true, 3));
-  ASSERT_GE(one.stats.rebases, 1u);  // the back-end did change the path
+  ASSERT_GE(one.loops.corrections, 1u);  // the back-end did change the path
   ASSERT_EQ(one.trajectory.size(), three.trajectory.size());
   for (size_t i = 0; i < one.trajectory.size(); ++i) {
     ASSERT_EQ(one.trajectory[i].pose.x, three.trajectory[i].pose.x) << "scan " << i;

@@ -24,6 +24,7 @@ inline PipelineResult map_and_evaluate(const std::string& log, const std::string
   SlamPipeline pipeline(config);
   LaserScan scan;
   while (reader.next_scan(scan)) pipeline.process(scan);
+  pipeline.finish();
   const ParticleFilter& filter = pipeline.filter();
   PipelineResult r;
   r.trajectory = filter.best_trajectory();
