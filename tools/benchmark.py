@@ -669,7 +669,8 @@ def write_docs(a, info, summary, logs, threads, png_paths, command):
     lines += ["Raw data: `runs.csv` (every run) and `summary.csv` (repeats reduced) in "
               f"`{os.path.relpath(os.path.abspath(a.out_dir), ROOT)}/`.", ""]
     # tools/results.py keeps its own section in the same file: carried over.
-    keep_begin, keep_end = "<!-- tools/results.py: loop-closure cost -->", "<!-- end of tools/results.py's section -->"
+    # Imported here: results.py imports this module at its top.
+    from results import MARK_BEGIN as keep_begin, MARK_END as keep_end
     old = open(a.docs).read() if os.path.exists(a.docs) else ""
     if keep_begin in old and keep_end in old:
         lines += [old[old.index(keep_begin):old.index(keep_end) + len(keep_end)], ""]

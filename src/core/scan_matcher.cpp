@@ -72,9 +72,8 @@ class ClimbScorer {
 
   // The score of the climb's first pose, which becomes the step's pose.
   double start(const Pose2& pose) {
-    const double score = score_terms(pose, -kInfinity, kChunk, scratch_.data());
-    std::swap(scratch_, kept_);
-    take_kept();
+    const double score = score_terms(pose, -kInfinity, kChunk, terms_.data());
+    order_worst_first();
     return score;
   }
 
