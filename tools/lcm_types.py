@@ -2,6 +2,7 @@
 bag2carmen): from a folder of generated types, else generated now with lcm-gen
 from the .lcm files of this source tree or of the installed package."""
 
+import atexit
 import os
 import shutil
 import subprocess
@@ -29,6 +30,7 @@ def load_types(types_dir=None, prog="rbpf"):
             sys.exit("%s: cannot generate the message types (lcm-gen: %s, .lcm files: %s); "
                      "pass --types DIR (build/lcmtypes/python)" % (prog, gen, src))
         types_dir = tempfile.mkdtemp(prefix="%s-types-" % prog)
+        atexit.register(shutil.rmtree, types_dir, True)  # the modules are imported by then
         files = sorted(os.path.join(src, f) for f in os.listdir(src) if f.endswith(".lcm"))
         subprocess.run([gen, "--python", "--ppath", types_dir] + files, check=True, stdout=subprocess.DEVNULL)
     sys.path.insert(0, types_dir)

@@ -146,7 +146,7 @@ def main():
               "| log | settings | seed | relations | trans. error [m] | rot. error [deg] | updates | time [s] "
               "| longest update [ms] | closures accepted | corrections | search [s] | optimise [s] "
               "| peak RSS [MB] |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, setting, runs in groups:
         for r in runs:
             s, ev = r["summary"], r["eval"]
@@ -208,9 +208,9 @@ def write_cost_section(path, groups, commit, threads):
             "bounded by `loop_max_evaluations` point lookups (a search that meets it is `capped`: nothing is "
             "taken from it).", "",
             "| log | settings | seeds | whole run [s] | filter updates [s] | loop search [s] | optimise [s] "
-            "| map rebuilds [s] | longest update, filter [ms] | longest update with the back-end [ms] "
+            "| map rebuilds [s] | path refinement [s] | longest update, filter [ms] | longest update with the back-end [ms] "
             "| longest search [ms] | longest optimisation [ms] | searches | capped |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, setting, runs in groups:
         if not runs:
             continue
@@ -223,6 +223,7 @@ def write_cost_section(path, groups, commit, threads):
             f"| {mean([x['time_s']['total'] for x in ss]):.1f} | {mean([x['time_s']['updates'] for x in ss]):.1f} "
             f"| {mean([y.get('search', 0.0) for y in t]):.2f} | {mean([y.get('optimise', 0.0) for y in t]):.2f} "
             f"| {mean([y.get('rebuild', 0.0) for y in t]):.2f} "
+            f"| {mean([sum(x.get('refinement', {}).get('time_s', {}).values()) for x in ss]):.2f} "
             f"| {max(x['update_ms']['max'] for x in ss):.0f} "
             f"| {max(x['update_ms'].get('max_with_loop_closure', 0.0) for x in ss):.0f} "
             f"| {1e3 * max(y.get('max_search', 0.0) for y in t):.0f} "

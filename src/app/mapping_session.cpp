@@ -1,5 +1,6 @@
 #include "app/mapping_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -128,7 +129,7 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                                    {"max_search", ls.max_search_s},
                                    {"optimise", ls.optimise_s},
                                    {"max_optimise", ls.max_optimise_s},
-                                   {"rebuild", s.phases.rebase_s - refinement.rebuild_s}}}};
+                                   {"rebuild", std::max(0.0, s.phases.rebase_s - refinement.rebuild_s)}}}};
   nlohmann::json rounds = nlohmann::json::array();
   for (const RefinementRound& r : refinement.rounds)
     rounds.push_back({{"mean_move_m", r.mean_move_m}, {"max_move_m", r.max_move_m}, {"mean_turn_rad", r.mean_turn_rad}});
