@@ -9,7 +9,8 @@ presets, cuts the first --lines lines of the Intel log, and maps them at
 --threads 1 under the project's emulator line with ../shared/armcost/count.sh
 (a TCG plugin counting every executed guest instruction; see its README for
 what the count is and is not): with `--preset gmapping` (GMapping's
-parameters: the filter alone) and with the defaults (loop closure, guard), at
+parameters: the filter alone), with the defaults (loop closure, guard, the
+end-of-run path refinement) and, on armhf, the defaults without the refinement, at
 N and at N/3 (the cost of one more particle). armhf also gives the
 instruction mix and the phases (from the per-function profile). It prints
 the tables as markdown; --write puts them into docs/BOARDS.md between the
@@ -92,6 +93,16 @@ def emulator(board):
     return ["qemu-x86_64", "-cpu", "n270,+lm"]
 
 
+# The runs counted: key -> (label, options). "norefine" is the defaults
+# without the end-of-run path refinement (work done once, after the last
+# update): the per-update work that the X2 estimate is made from.
+SETTINGS = {
+    "gmapping": ("--preset gmapping", ["--preset", "gmapping"]),
+    None: ("defaults", []),
+    "norefine": ("defaults, refine_rounds=0", ["--set", "refine_rounds=0"]),
+}
+
+
 def count(board, log, particles, preset, tmp, mode=None):
     """(instructions, updates, counter file text) of one run."""
     out_dir = tempfile.mkdtemp(dir=tmp)
@@ -99,8 +110,7 @@ def count(board, log, particles, preset, tmp, mode=None):
     binary = os.path.join(ROOT, "build-" + board, "src", "app", "rbpf-slam")
     cmd = [COUNT] + (["--" + mode] if mode else []) + ["--out", counts, "--"] + emulator(board) + [
         binary, "map", log, "--particles", str(particles), "--threads", "1", "--out", out_dir, "--quiet"]
-    if preset:
-        cmd += ["--preset", preset]
+    cmd += SETTINGS[preset][1]
     run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     text = open(counts).read()
     total = int(re.search(r"(?:total )?insns: (\d+)", text).group(1))
@@ -144,13 +154,13 @@ def main():
                 out.write(line)
         results, mix, profile = {}, None, None
         for board in ("armhf", "atom"):
-            for preset in ("gmapping", None):
+            for preset in ("gmapping", None) + (("norefine",) if board == "armhf" else ()):
                 total, updates, text = count(board, log, n, preset, tmp, "mix" if board == "armhf" else None)
                 small_total, small_updates, _ = count(board, log, small, preset, tmp)
                 results[(board, preset)] = (total, updates, small_total, small_updates)
                 if board == "armhf" and preset is None:
                     mix = text
-                print("armcost: %s %s: %d instructions, %d updates" % (board, preset or "defaults", total, updates),
+                print("armcost: %s %s: %d instructions, %d updates" % (board, SETTINGS[preset][0], total, updates),
                       file=sys.stderr)
         profile = phases(count("armhf", log, n, None, tmp, "profile")[2])
 
@@ -169,7 +179,7 @@ def main():
         per = total / (updates * n)
         marginal = (total / updates - small_total / small_updates) / (n - small)
         ratio = "%.2fx" % (GMAPPING_PER_PARTICLE_UPDATE / per) if board == "armhf" else ""
-        w("| %s | %s | %.2f G | %d | %.2f M | %.2f M | %s |" % (board, "--preset gmapping" if preset else "defaults",
+        w("| %s | %s | %.2f G | %d | %.2f M | %.2f M | %s |" % (board, SETTINGS[preset][0],
                                                              total / 1e9, updates, per / 1e6, marginal / 1e6, ratio))
     w("| armhf | upstream GMapping | 30.78 G | 51 | 20.12 M | | 1x |")
     w("")
@@ -187,11 +197,16 @@ def main():
     w("")
     rate = GMAPPING_MATCHING_SHARE * GMAPPING_PER_PARTICLE_UPDATE * 30 / X2_MATCHING_S_1CORE
     speedup4 = X2_MATCHING_S_1CORE / X2_MATCHING_S_4CORES
-    total, updates, _, _ = results[("armhf", None)]
+    total, updates, _, _ = results[("armhf", "norefine")]
+    refine_total = results[("armhf", None)][0] - total
     per_update_s = total / updates * (30.0 / n) / rate
+    w("The defaults' path refinement (`refine_rounds`: one climb per update per round, once, after the last "
+      "update) costs %.2f G of their count here (%.0f ms on the X2 at the rate below, once per run): the rows "
+      "without it are the work per update." % (refine_total / 1e9, 1e3 * refine_total / rate))
+    w("")
     w("Estimated on the Odroid X2 (N = 30): GMapping's matching, 0.98 x 20.12 M x 30 instructions in 0.735 s "
       "(Gouveia et al., Table II), runs at %.2f G instructions/s on one A9 core (IPC %.2f at 1.7 GHz). At that "
-      "rate this build's %.0f M instructions per update (defaults) take **%.0f ms on one core**, and %.0f ms on "
+      "rate this build's %.0f M instructions per update (defaults, refine_rounds=0) take **%.0f ms on one core**, and %.0f ms on "
       "four with the paper's four-core scaling (%.2fx), against GMapping's %.0f ms and %.0f ms. Uncertain by "
       "+-50%%: the IPC is carried over, not measured, and the count ignores cache misses and the cost of VFP "
       "double operations (%.0f%% of the mix)."
