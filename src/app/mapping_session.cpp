@@ -125,6 +125,7 @@ nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary
                        {"capped", ls.capped},
                        {"optimisations", ls.optimisations},
                        {"corrections", ls.corrections},
+                       {"final_correction", ls.final_correction},
                        {"time_s", {{"search", ls.search_s},
                                    {"max_search", ls.max_search_s},
                                    {"optimise", ls.optimise_s},

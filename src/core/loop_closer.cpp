@@ -172,6 +172,25 @@ std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const 
   return poses;
 }
 
+std::optional<std::vector<Pose2>> LoopCloser::final_correction(const std::vector<const TrajectoryNode*>& path) {
+  if (loop_edges_.empty() || path.size() < 2) return std::nullopt;
+  const Clock::time_point t0 = Clock::now();
+  std::optional<std::vector<Pose2>> poses = optimise(path);
+  const double dt = seconds_since(t0);
+  stats_.optimise_s += dt;
+  stats_.max_optimise_s = std::max(stats_.max_optimise_s, dt);
+  if (!poses) return std::nullopt;
+  for (size_t u = 0; u < path.size(); ++u) {
+    const Pose2 moved = between(path[u]->pose, (*poses)[u]);
+    if (std::hypot(moved.x, moved.y) > config_.loop_min_correction_m ||
+        std::fabs(moved.theta) > config_.loop_min_correction_rad) {
+      stats_.final_correction = true;
+      return poses;
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<LoopCloser::Found> LoopCloser::search(const std::vector<const TrajectoryNode*>& path,
                                                     const std::vector<double>& travel) {
   const size_t current = path.size() - 1;

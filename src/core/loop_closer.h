@@ -74,6 +74,7 @@ struct LoopStats {
   size_t capped = 0;                 // stopped at loop_max_evaluations: nothing taken
   size_t optimisations = 0;
   size_t corrections = 0;            // optimisations that moved the current pose enough to rebase
+  bool final_correction = false;     // final_correction() returned poses
   double search_s = 0.0;
   double max_search_s = 0.0;
   double optimise_s = 0.0;
@@ -90,6 +91,15 @@ class LoopCloser {
   // node of `path` when a closure was accepted and moved the current pose by
   // more than loop_min_correction_*; nothing otherwise.
   std::optional<std::vector<Pose2>> on_update(const std::vector<const TrajectoryNode*>& path);
+
+  // At the end of the run, with the best path as on_update takes it: the
+  // graph of every accepted closure optimised once more. Returns its poses
+  // when they move any node (not only the current one, which is all that
+  // on_update looks at) by more than loop_min_correction_*; nothing
+  // otherwise. Why: a closure that corrects the current node by centimetres
+  // can still straighten the middle of the loop it closes by decimetres
+  // (ACES seed 4: 0.375 m; docs/LOOP-CLOSURE.md, section 8).
+  std::optional<std::vector<Pose2>> final_correction(const std::vector<const TrajectoryNode*>& path);
 
   const LoopStats& stats() const { return stats_; }
   // Every closure a search found, in order (accepted or rejected).

@@ -30,6 +30,10 @@ void SlamPipeline::finish() {
   if (finished_) return;
   finished_ = true;
   using Clock = std::chrono::steady_clock;
+  if (config_.loop_closure && !filter_.failed() && !filter_.particles().empty()) {
+    const std::vector<const TrajectoryNode*> path = lineage(filter_.particles()[filter_.best_index()].node.get());
+    if (const auto poses = loops_.final_correction(path)) filter_.rebase(*poses);
+  }
   for (int r = 0; r < config_.refine_rounds; ++r) {
     if (filter_.failed() || filter_.particles().empty()) return;
     const Particle& best = filter_.particles()[filter_.best_index()];

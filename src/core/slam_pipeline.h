@@ -25,9 +25,11 @@ class SlamPipeline {
   // Returns true when the scan caused a filter update. Throws what the filter
   // throws (std::bad_alloc leaves it read-only, as ParticleFilter says).
   bool process(const LaserScan& scan);
-  // The end of the run: refine_rounds rounds of the path refinement on the
-  // best path, each followed by a rebase on the refined poses, so that the
-  // trajectory and the map are the refined ones. Once; a no-op after that, with
+  // The end of the run: with loop_closure, the back-end's last correction
+  // (LoopCloser::final_correction, a rebase when it moves the path); then
+  // refine_rounds rounds of the path refinement on the best path, each
+  // followed by a rebase on the refined poses, so that the trajectory and the
+  // map are the refined ones. Once; a no-op after that, with
   // refine_rounds = 0, or when the filter has failed() or holds no path.
   // std::bad_alloc leaves the filter failed(), as rebase() says.
   void finish();
