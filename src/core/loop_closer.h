@@ -32,6 +32,8 @@
 //               loop_min_correction_* (beyond the filter's own reach) is
 //               taken only when the next search finds the same correction
 //               (within loop_confirm_m / loop_confirm_rad); then both are.
+//   at the end  the graph optimised once more, taken when it moves any node
+//               beyond loop_min_correction_* (final_correction).
 // The work of one search is bounded by loop_max_evaluations point lookups
 // and loop_max_reference_nodes.
 //
