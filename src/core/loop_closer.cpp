@@ -32,6 +32,12 @@ CorrelativeMatcherParams matcher_params(const SlamConfig& c) {
   return p;
 }
 
+// Whether `moved` (a pose's change) is beyond the filter's own reach: the
+// rule for rebuilding the map and for asking a closure to be confirmed.
+bool beyond_filter_reach(const Pose2& moved, const SlamConfig& c) {
+  return std::hypot(moved.x, moved.y) > c.loop_min_correction_m || std::fabs(moved.theta) > c.loop_min_correction_rad;
+}
+
 Eigen::Matrix3d information(double sigma_m, double sigma_rad) {
   return Eigen::Vector3d(1.0 / (sigma_m * sigma_m), 1.0 / (sigma_m * sigma_m),
                          1.0 / (sigma_rad * sigma_rad))
@@ -122,8 +128,7 @@ std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const 
   const Pose2 matched = compose(path[static_cast<size_t>(found->anchor)]->pose, found->measured);
   const Pose2 correction = compose(matched, inverse(path.back()->pose));
   const Pose2 shift = between(path.back()->pose, matched);
-  const bool large = std::hypot(shift.x, shift.y) > config_.loop_min_correction_m ||
-                     std::fabs(shift.theta) > config_.loop_min_correction_rad;
+  const bool large = beyond_filter_reach(shift, config_);
   bool confirmed = false;
   if (pending_) {
     // The pending closure's correction, applied to the pose now, must agree
@@ -165,9 +170,7 @@ std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const 
   closure.pose_after = poses->back();
   closures_.push_back(closure);
   const Pose2 moved = between(path.back()->pose, poses->back());
-  if (std::hypot(moved.x, moved.y) <= config_.loop_min_correction_m &&
-      std::fabs(moved.theta) <= config_.loop_min_correction_rad)
-    return std::nullopt;  // the edge stays; the map is right as it is
+  if (!beyond_filter_reach(moved, config_)) return std::nullopt;  // the edge stays; the map is right as it is
   ++stats_.corrections;
   return poses;
 }
@@ -181,9 +184,7 @@ std::optional<std::vector<Pose2>> LoopCloser::final_correction(const std::vector
   stats_.max_optimise_s = std::max(stats_.max_optimise_s, dt);
   if (!poses) return std::nullopt;
   for (size_t u = 0; u < path.size(); ++u) {
-    const Pose2 moved = between(path[u]->pose, (*poses)[u]);
-    if (std::hypot(moved.x, moved.y) > config_.loop_min_correction_m ||
-        std::fabs(moved.theta) > config_.loop_min_correction_rad) {
+    if (beyond_filter_reach(between(path[u]->pose, (*poses)[u]), config_)) {
       stats_.final_correction = true;
       return poses;
     }
