@@ -341,10 +341,7 @@ void ParticleFilter::integrate(const ScanPoints& points) {
   const int n = static_cast<int>(particles_.size());
   parallel_for(n, threads_, n >= kParallelCopyMin, Schedule::kStatic, [&](int i) {
     Particle& p = particles_[static_cast<size_t>(i)];
-    const Pose2 lp = compose(p.pose, points.laser_offset);
-    const double c = std::cos(lp.theta), s = std::sin(lp.theta);
-    for (const BeamPoint& b : points.hits)
-      p.map.add_endpoint(lp.x + c * b.x - s * b.y, lp.y + s * b.x + c * b.y);
+    add_hits(points, p.pose, &p.map);
   });
   stats_.phases.map_update_s += seconds_since(t0);
 }
@@ -363,12 +360,7 @@ void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
   for (size_t u = 0; u + 1 < path.size(); ++u)
     past = allocate_counted<TrajectoryNode>(memory_.nodes(), path_poses[u], path[u]->update, path[u]->scan,
                                             past);
-  for (size_t u = 0; u < path.size(); ++u) {
-    const ScanPoints points = make_scan_points(*path[u]->scan, config_);
-    const Pose2 lp = compose(path_poses[u], points.laser_offset);
-    const double c = std::cos(lp.theta), s = std::sin(lp.theta);
-    for (const BeamPoint& b : points.hits) map.add_endpoint(lp.x + c * b.x - s * b.y, lp.y + s * b.x + c * b.y);
-  }
+  for (size_t u = 0; u < path.size(); ++u) add_hits(make_scan_points(*path[u]->scan, config_), path_poses[u], &map);
   const Pose2 correction = compose(path_poses.back(), inverse(path.back()->pose));
   std::vector<std::shared_ptr<const TrajectoryNode>> nodes(particles_.size());
   for (size_t i = 0; i < particles_.size(); ++i) {

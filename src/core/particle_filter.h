@@ -151,6 +151,8 @@ class ParticleFilter {
 
   const FilterStats& stats() const { return stats_; }
   FilterMemory memory() const;
+  // The counters the filter's maps and nodes are counted in (for maps made beside it).
+  const MemoryAccount& memory_account() const { return memory_; }
   // Bytes the output map will need when rendered (kept free under a budget).
   size_t map_reserve_bytes() const;
   static constexpr int kMemoryTraceEvery = 25;

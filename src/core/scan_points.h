@@ -17,7 +17,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/grid_map.h"
 #include "core/laser_scan.h"
+#include "core/pose.h"
 #include "core/slam_config.h"
 
 namespace rbpf {
@@ -42,6 +44,9 @@ struct ScanPoints {
 };
 
 ScanPoints make_scan_points(const LaserScan& scan, const SlamConfig& config);
+
+// Records every hit of `points`, seen from `robot_pose`, in `map`.
+void add_hits(const ScanPoints& points, const Pose2& robot_pose, GridMap* map);
 
 // The rays used to build the output map (hits and clipped no-returns).
 std::vector<Ray> make_rays(const LaserScan& scan, const SlamConfig& config);

@@ -36,12 +36,13 @@ void SlamPipeline::finish() {
   }
   for (int r = 0; r < config_.refine_rounds; ++r) {
     if (filter_.failed() || filter_.particles().empty()) return;
-    const Particle& best = filter_.particles()[filter_.best_index()];
-    const std::vector<const TrajectoryNode*> path = lineage(best.node.get());
+    const std::vector<const TrajectoryNode*> path = lineage(filter_.particles()[filter_.best_index()].node.get());
     if (path.size() < 2) return;
     RefinementRound round;
     const auto t0 = Clock::now();
-    const std::vector<Pose2> poses = refine_path_once(path, best.map, config_, filter_.threads(), &round);
+    const MemoryAccount& memory = filter_.memory_account();  // the folds' maps are counted as the filter's
+    const std::vector<Pose2> poses =
+        refine_path_once(path, config_, filter_.threads(), &round, memory.tiles(), memory.blocks());
     const auto t1 = Clock::now();
     filter_.rebase(poses);
     refinement_.match_s += std::chrono::duration<double>(t1 - t0).count();

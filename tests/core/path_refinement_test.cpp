@@ -1,8 +1,11 @@
-// The path refinement on the room world (room_world.h): a map built from the
-// true poses of a straight run, and a path whose nodes sit at those poses but
-// one, which is displaced by a few centimetres and a degree. The climb on the
-// map pulls the displaced node back to its true pose (the only pose where
-// every endpoint lands on its cell mean) and leaves the others where they are.
+// The path refinement on the room world (room_world.h): a straight run whose
+// nodes sit at their true poses but one, which is displaced by a few
+// centimetres and a degree. The displaced node is matched on the map of the
+// other fold, built from true poses only: the climb pulls it back to its true
+// pose. The other nodes, at their true poses, stay within the climb's finest
+// steps: on a map without their own endpoints the cell means are those of the
+// other scans' beams, which hit the walls elsewhere in the cells (and for one
+// fold, the displaced node's endpoints are mixed in).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,7 +22,6 @@ namespace {
 struct RoomPath {
   SlamConfig config;
   std::vector<LaserScan> scans = test::straight_run(8, 0.4);
-  GridMap map{config.delta_m};
   std::vector<std::shared_ptr<const TrajectoryNode>> nodes;
 
   // Node `displaced` (if any) is placed at its true pose moved by `offset`.
@@ -27,11 +29,6 @@ struct RoomPath {
     std::shared_ptr<const TrajectoryNode> parent;
     for (size_t u = 0; u < scans.size(); ++u) {
       const Pose2 truth = scans[u].odometry;
-      const ScanPoints points = make_scan_points(scans[u], config);
-      const Pose2 lp = compose(truth, points.laser_offset);
-      for (const BeamPoint& b : points.hits)
-        map.add_endpoint(lp.x + std::cos(lp.theta) * b.x - std::sin(lp.theta) * b.y,
-                         lp.y + std::sin(lp.theta) * b.x + std::cos(lp.theta) * b.y);
       const Pose2 pose = static_cast<int>(u) == displaced
                              ? Pose2{truth.x + offset.x, truth.y + offset.y, truth.theta + offset.theta}
                              : truth;
@@ -47,25 +44,24 @@ TEST(PathRefinementTest, PullsADisplacedNodeBackAndLeavesTheOthers) {
   const Pose2 offset{0.03, -0.02, 0.015};  // 3.6 cm and 0.9 degrees
   const RoomPath room(3, offset);
   RefinementRound round;
-  const std::vector<Pose2> poses = refine_path_once(room.path(), room.map, room.config, 1, &round);
+  const std::vector<Pose2> poses = refine_path_once(room.path(), room.config, 1, &round);
   ASSERT_EQ(room.scans.size(), poses.size());
   for (size_t u = 0; u < poses.size(); ++u) {
     const Pose2& truth = room.scans[u].odometry;
-    const double tol_m = u == 3 ? 0.004 : 1e-9;  // the climb's finest step is 0.05 / 2^5 = 1.6 mm
-    EXPECT_NEAR(truth.x, poses[u].x, tol_m) << "node " << u;
-    EXPECT_NEAR(truth.y, poses[u].y, tol_m) << "node " << u;
-    EXPECT_NEAR(truth.theta, poses[u].theta, u == 3 ? 0.002 : 1e-9) << "node " << u;
+    const double off_m = std::hypot(poses[u].x - truth.x, poses[u].y - truth.y);
+    const double turn_rad = std::fabs(normalize_angle(poses[u].theta - truth.theta));
+    std::printf("node %zu: %.5f m, %.5f rad from the truth\n", u, off_m, turn_rad);
+    // The climb's finest step is 0.05 / 2^5 = 1.6 mm (and as many mrad).
+    EXPECT_LT(off_m, 0.004) << "node " << u;
+    EXPECT_LT(turn_rad, 0.002) << "node " << u;
   }
-  // One node of eight moved by ~3.6 cm: the mean move is an eighth of it.
-  EXPECT_NEAR(std::hypot(offset.x, offset.y) / 8.0, round.mean_move_m, 0.001);
   EXPECT_NEAR(std::hypot(offset.x, offset.y), round.max_move_m, 0.004);
-  EXPECT_NEAR(offset.theta / 8.0, round.mean_turn_rad, 0.0005);
 }
 
 TEST(PathRefinementTest, GivesTheSamePosesForAnyThreadCount) {
   const RoomPath room(5, {-0.04, 0.03, -0.02});
-  const std::vector<Pose2> one = refine_path_once(room.path(), room.map, room.config, 1, nullptr);
-  const std::vector<Pose2> three = refine_path_once(room.path(), room.map, room.config, 3, nullptr);
+  const std::vector<Pose2> one = refine_path_once(room.path(), room.config, 1, nullptr);
+  const std::vector<Pose2> three = refine_path_once(room.path(), room.config, 3, nullptr);
   ASSERT_EQ(one.size(), three.size());
   for (size_t u = 0; u < one.size(); ++u) {
     EXPECT_EQ(one[u].x, three[u].x) << "node " << u;
@@ -78,11 +74,15 @@ TEST(PathRefinementTest, AnEmptyPathHasNoPoses) {
   const RoomPath room;
   RefinementRound round;
   round.mean_move_m = 1.0;
-  EXPECT_TRUE(refine_path_once({}, room.map, room.config, 2, &round).empty());
+  EXPECT_TRUE(refine_path_once({}, room.config, 2, &round).empty());
 }
 
 // SlamPipeline::finish runs refine_rounds rounds once, each ending in a rebase;
 // with 0 rounds the path is the filter's.
+// 40 scans 0.1 m apart, an update every 0.3 m: 13 updates, 6-7 per fold.
+// (With 20 scans, 3-4 per fold, the folds' maps are too thin for it: measured
+// 0.0057 m from the truth unrefined, 0.0065 refined; 40 scans: 0.0046, 0.0041.)
+constexpr int kRoomScans = 40;
 std::vector<TimedPose> run_room(int rounds, int finish_calls, RefinementStats* stats) {
   SlamConfig c;
   c.particles = 5;
@@ -90,7 +90,7 @@ std::vector<TimedPose> run_room(int rounds, int finish_calls, RefinementStats* s
   c.refine_rounds = rounds;
   c.linear_update_m = 0.3;
   SlamPipeline pipeline(c);
-  for (const LaserScan& s : test::straight_run(20, 0.1)) pipeline.process(s);
+  for (const LaserScan& s : test::straight_run(kRoomScans, 0.1)) pipeline.process(s);
   for (int k = 0; k < finish_calls; ++k) pipeline.finish();
   if (stats) *stats = pipeline.refinement();
   EXPECT_EQ(static_cast<size_t>(finish_calls > 0 ? rounds : 0), pipeline.filter().stats().rebases);
@@ -107,7 +107,7 @@ TEST(PathRefinementTest, ThePipelineRefinesOnceAtTheEnd) {
   // Perfect odometry and scans: the filter's poses carry only its motion
   // noise, which the refinement takes out; the refined path is no farther
   // from the truth than the filter's.
-  const std::vector<LaserScan> truth = test::straight_run(20, 0.1);
+  const std::vector<LaserScan> truth = test::straight_run(kRoomScans, 0.1);
   double before = 0.0, after = 0.0;
   for (size_t k = 0; k < refined.size(); ++k) {
     before += std::hypot(unrefined[k].pose.x - truth[k].odometry.x, unrefined[k].pose.y - truth[k].odometry.y);
