@@ -24,3 +24,4 @@ rbpf_add_test(odometry_buffer_test SOURCES odometry_buffer_test.cpp LIBS rbpf_co
 rbpf_add_test(time_offset_fit_test SOURCES time_offset_fit_test.cpp LIBS rbpf_core)
 rbpf_add_test(corrected_odometry_test SOURCES corrected_odometry_test.cpp LIBS rbpf_core)
 rbpf_add_test(path_refinement_test SOURCES path_refinement_test.cpp LIBS rbpf_core)
+rbpf_add_test(refinement_out_of_memory_test SOURCES refinement_out_of_memory_test.cpp LIBS rbpf_core)
