@@ -11,9 +11,10 @@
 // into it, the scan's own among them, so on a map built with it a scan is
 // held where it already is and every correction is damped. The updates are
 // split in two folds by the parity of their index along the path; each fold is
-// matched on the map of the other one (its neighbours one update away, 0.5-1 m
-// of travel, see the same walls). Measured on the three logs (docs/
-// LOOP-CLOSURE.md, section 8): every log gains over matching on the full map.
+// matched on the map of the other one (its neighbours one update away, at most
+// linear_update_m or angular_update_rad of travel, see the same walls). Measured
+// on the three logs (docs/LOOP-CLOSURE.md, section 8): every seed of every log
+// gains over matching on the full map.
 //
 // One round: each node's scan climbs (ScanMatcher::match, the filter's
 // matcher and parameters) from the node's pose; the caller then rebuilds the

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/grid_map.h"
+
 namespace rbpf {
 namespace {
 

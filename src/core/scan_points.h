@@ -17,12 +17,13 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/grid_map.h"
 #include "core/laser_scan.h"
 #include "core/pose.h"
 #include "core/slam_config.h"
 
 namespace rbpf {
+
+class GridMap;
 
 struct BeamPoint {
   double x, y;    // endpoint in the laser frame [m]

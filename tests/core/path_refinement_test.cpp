@@ -21,11 +21,11 @@ namespace {
 
 struct RoomPath {
   SlamConfig config;
-  std::vector<LaserScan> scans = test::straight_run(8, 0.4);
+  std::vector<LaserScan> scans;
   std::vector<std::shared_ptr<const TrajectoryNode>> nodes;
 
   // Node `displaced` (if any) is placed at its true pose moved by `offset`.
-  explicit RoomPath(int displaced = -1, Pose2 offset = {}) {
+  explicit RoomPath(int displaced = -1, Pose2 offset = {}, int size = 8) : scans(test::straight_run(size, 0.4)) {
     std::shared_ptr<const TrajectoryNode> parent;
     for (size_t u = 0; u < scans.size(); ++u) {
       const Pose2 truth = scans[u].odometry;
@@ -52,7 +52,10 @@ TEST(PathRefinementTest, PullsADisplacedNodeBackAndLeavesTheOthers) {
     const double turn_rad = std::fabs(normalize_angle(poses[u].theta - truth.theta));
     std::printf("node %zu: %.5f m, %.5f rad from the truth\n", u, off_m, turn_rad);
     // The climb's finest step is 0.05 / 2^5 = 1.6 mm (and as many mrad).
-    EXPECT_LT(off_m, 0.004) << "node " << u;
+    // Node 3 comes back within two of them. On a map that also held its own
+    // displaced endpoints (1 scan in 8) it stayed where it was, 36 mm off:
+    // its own cell means make a local optimum the climb does not leave.
+    EXPECT_LT(off_m, u == 3 ? 0.0032 : 0.004) << "node " << u;
     EXPECT_LT(turn_rad, 0.002) << "node " << u;
   }
   EXPECT_NEAR(std::hypot(offset.x, offset.y), round.max_move_m, 0.004);
@@ -70,11 +73,33 @@ TEST(PathRefinementTest, GivesTheSamePosesForAnyThreadCount) {
   }
 }
 
-TEST(PathRefinementTest, AnEmptyPathHasNoPoses) {
+TEST(PathRefinementTest, AnEmptyPathHasNoPosesAndNoRound) {
   const RoomPath room;
   RefinementRound round;
   round.mean_move_m = 1.0;
   EXPECT_TRUE(refine_path_once({}, room.config, 2, &round).empty());
+  EXPECT_EQ(1.0, round.mean_move_m);  // untouched
+}
+
+// Paths of odd and even sizes: every node of both folds gets its pose (none
+// is left out or left at the origin, 3 m from the run's start at (-3, -1)).
+// Each climb starts at the truth; on the other fold's map of one to four
+// scans 0.4-0.8 m away the cell means are those of other beams, and a climb
+// may end up to ~2 cm off (17 mm measured at size 3). A single node's other
+// fold is empty: no match, its pose kept exactly.
+TEST(PathRefinementTest, EveryNodeOfAPathOfAnySizeGetsItsPose) {
+  for (int size : {1, 2, 3, 7}) {
+    const RoomPath room(-1, {}, size);
+    const std::vector<Pose2> poses = refine_path_once(room.path(), room.config, 2, nullptr);
+    ASSERT_EQ(static_cast<size_t>(size), poses.size());
+    for (size_t u = 0; u < poses.size(); ++u) {
+      const Pose2& truth = room.scans[u].odometry;
+      const double tol_m = size == 1 ? 0.0 : 0.025;
+      EXPECT_NEAR(truth.x, poses[u].x, tol_m) << "size " << size << ", node " << u;
+      EXPECT_NEAR(truth.y, poses[u].y, tol_m) << "size " << size << ", node " << u;
+      EXPECT_NEAR(truth.theta, poses[u].theta, size == 1 ? 0.0 : 0.02) << "size " << size << ", node " << u;
+    }
+  }
 }
 
 // SlamPipeline::finish runs refine_rounds rounds once, each ending in a rebase;

@@ -1,7 +1,8 @@
 // SlamPipeline::finish when memory runs out. With failing_new.h's operator
 // new (std::bad_alloc at the k-th allocation from now, on whichever thread
-// makes it), for every k across the path refinement (its folds' maps and
-// climbs on two threads, then the rebase of each round), finish() must throw
+// makes it), for ~30 values of k spread over the path refinement's
+// allocations (its folds' maps and climbs on two threads, then the rebase of
+// each round), finish() must throw
 // std::bad_alloc to its caller, never terminate the program inside a
 // parallel region, and leave the best path as it was after the rounds it
 // reports done: equal, pose for pose, to a run asked for that many rounds
