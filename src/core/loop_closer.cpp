@@ -155,11 +155,7 @@ std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const 
   }
   loop_edges_.push_back(edge);
 
-  const Clock::time_point t1 = Clock::now();
-  std::optional<std::vector<Pose2>> poses = optimise(path);
-  const double dt_opt = seconds_since(t1);
-  stats_.optimise_s += dt_opt;
-  stats_.max_optimise_s = std::max(stats_.max_optimise_s, dt_opt);
+  std::optional<std::vector<Pose2>> poses = timed_optimise(path);
   if (!poses) {
     ++stats_.rejected_inconsistent;
     closures_.push_back(closure);
@@ -177,11 +173,7 @@ std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const 
 
 std::optional<std::vector<Pose2>> LoopCloser::final_correction(const std::vector<const TrajectoryNode*>& path) {
   if (loop_edges_.empty() || path.size() < 2) return std::nullopt;
-  const Clock::time_point t0 = Clock::now();
-  std::optional<std::vector<Pose2>> poses = optimise(path);
-  const double dt = seconds_since(t0);
-  stats_.optimise_s += dt;
-  stats_.max_optimise_s = std::max(stats_.max_optimise_s, dt);
+  std::optional<std::vector<Pose2>> poses = timed_optimise(path);
   if (!poses) return std::nullopt;
   for (size_t u = 0; u < path.size(); ++u) {
     if (beyond_filter_reach(between(path[u]->pose, (*poses)[u]), config_)) {
@@ -266,6 +258,15 @@ std::optional<LoopCloser::Found> LoopCloser::search(const std::vector<const Traj
   f.anchor = static_cast<int>(anchor);
   f.measured = between(path[anchor]->pose, m.pose);
   return f;
+}
+
+std::optional<std::vector<Pose2>> LoopCloser::timed_optimise(const std::vector<const TrajectoryNode*>& path) {
+  const Clock::time_point t0 = Clock::now();
+  std::optional<std::vector<Pose2>> poses = optimise(path);
+  const double dt = seconds_since(t0);
+  stats_.optimise_s += dt;
+  stats_.max_optimise_s = std::max(stats_.max_optimise_s, dt);
+  return poses;
 }
 
 std::optional<std::vector<Pose2>> LoopCloser::optimise(const std::vector<const TrajectoryNode*>& path) {

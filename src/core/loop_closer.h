@@ -126,6 +126,8 @@ class LoopCloser {
   // Optimises the graph of `path` with every accepted edge; returns the poses
   // or nothing when the newest edge was dropped as inconsistent.
   std::optional<std::vector<Pose2>> optimise(const std::vector<const TrajectoryNode*>& path);
+  // optimise(), its time counted in stats_ (once per call: optimise recurses).
+  std::optional<std::vector<Pose2>> timed_optimise(const std::vector<const TrajectoryNode*>& path);
 
   // A closure whose correction is beyond loop_min_correction_*, waiting for
   // the next search to agree (loop_confirm_*).

@@ -349,7 +349,7 @@ void ParticleFilter::integrate(const ScanPoints& points) {
 void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
   if (failed_) throw std::logic_error("ParticleFilter::rebase: an earlier update threw; the filter is read-only now");
   if (particles_.empty()) return;
-  const std::vector<const TrajectoryNode*> path = lineage(particles_[best_index()].node.get());
+  const std::vector<const TrajectoryNode*> path = best_path();
   if (path_poses.size() != path.size())
     throw std::invalid_argument("ParticleFilter::rebase: one pose per update of the best path is needed");
   failed_ = true;  // until the particles are rebuilt
@@ -397,6 +397,11 @@ size_t ParticleFilter::best_index() const {
   return best;
 }
 
+std::vector<const TrajectoryNode*> ParticleFilter::best_path() const {
+  if (particles_.empty()) return {};
+  return lineage(particles_[best_index()].node.get());
+}
+
 std::vector<TimedPose> ParticleFilter::best_trajectory() const {
   if (particles_.empty()) return {};
   return trajectory_of(best_index());
@@ -407,8 +412,7 @@ std::vector<TimedPose> ParticleFilter::trajectory_of(size_t particle) const {
 }
 
 MapImage ParticleFilter::best_map() const {
-  if (particles_.empty()) return render_map({}, config_);
-  return render_map(lineage(particles_[best_index()].node.get()), config_);
+  return render_map(best_path(), config_);
 }
 
 void ParticleFilter::account_memory() {

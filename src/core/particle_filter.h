@@ -141,6 +141,9 @@ class ParticleFilter {
   double weight_gain() const;
   // The particle with the highest lineage likelihood (GMapping's best particle).
   size_t best_index() const;
+  // The best particle's path: one node per update, root first (lineage());
+  // empty without particles.
+  std::vector<const TrajectoryNode*> best_path() const;
   // The best particle's path, one pose for every scan given so far: its pose
   // at each update, composed with odometry for the scans in between.
   std::vector<TimedPose> best_trajectory() const;

@@ -15,7 +15,7 @@ bool SlamPipeline::process(const LaserScan& scan) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!filter_.process(scan)) return false;
   if (config_.loop_closure && !filter_.particles().empty()) {
-    const std::vector<const TrajectoryNode*> path = lineage(filter_.particles()[filter_.best_index()].node.get());
+    const std::vector<const TrajectoryNode*> path = filter_.best_path();
     if (const auto poses = loops_.on_update(path)) {
       filter_.rebase(*poses);
       corrected_ = true;
@@ -31,12 +31,12 @@ void SlamPipeline::finish() {
   finished_ = true;
   using Clock = std::chrono::steady_clock;
   if (config_.loop_closure && !filter_.failed() && !filter_.particles().empty()) {
-    const std::vector<const TrajectoryNode*> path = lineage(filter_.particles()[filter_.best_index()].node.get());
+    const std::vector<const TrajectoryNode*> path = filter_.best_path();
     if (const auto poses = loops_.final_correction(path)) filter_.rebase(*poses);
   }
   for (int r = 0; r < config_.refine_rounds; ++r) {
     if (filter_.failed() || filter_.particles().empty()) return;
-    const std::vector<const TrajectoryNode*> path = lineage(filter_.particles()[filter_.best_index()].node.get());
+    const std::vector<const TrajectoryNode*> path = filter_.best_path();
     if (path.size() < 2) return;
     RefinementRound round;
     const auto t0 = Clock::now();

@@ -95,7 +95,7 @@ void SlamPublisher::on_update(const ParticleFilter& filter, const NodeCounters& 
 void SlamPublisher::on_closures(const ParticleFilter& filter, const std::vector<LoopClosure>& closures,
                                 bool corrected, const NodeCounters& counters) {
   if ((closures.empty() && !corrected) || filter.particles().empty()) return;
-  const std::vector<const TrajectoryNode*> path = lineage(filter.particles()[filter.best_index()].node.get());
+  const std::vector<const TrajectoryNode*> path = filter.best_path();
   auto node_at = [&](int update) -> const TrajectoryNode* {
     if (update < 0 || static_cast<size_t>(update) >= path.size()) return nullptr;
     const TrajectoryNode* n = path[static_cast<size_t>(update)];  // path[u]: the node of update u
@@ -199,7 +199,7 @@ void SlamPublisher::publish_map(const ParticleFilter& filter, const MapImage& ma
   rbpf_lcm::path_t path;
   path.utime = utime;
   if (!filter.particles().empty()) {
-    const std::vector<const TrajectoryNode*> nodes = lineage(filter.particles()[filter.best_index()].node.get());
+    const std::vector<const TrajectoryNode*> nodes = filter.best_path();
     const size_t cap = static_cast<size_t>(std::max(2, options_.max_path_poses));
     const size_t stride = (nodes.size() + cap - 1) / cap;
     for (size_t i = 0; i < nodes.size(); i += std::max<size_t>(1, stride)) {
