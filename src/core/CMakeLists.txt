@@ -5,6 +5,7 @@ add_library(rbpf_core STATIC
   grid_map.cpp
   scan_points.cpp
   beam_score.cpp
+  beam_score_f32.cpp
   scan_matcher.cpp
   proposal.cpp
   resampler.cpp
@@ -29,5 +30,5 @@ if(RBPF_OPENMP)
   target_link_libraries(rbpf_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
 # RBPF_SIMD=OFF: the scan matcher's beam search takes the scalar path (beam_score.h).
-set_source_files_properties(beam_score.cpp PROPERTIES
+set_source_files_properties(beam_score.cpp beam_score_f32.cpp PROPERTIES
   COMPILE_DEFINITIONS "RBPF_SIMD=$<BOOL:${RBPF_SIMD}>")

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/beam_score.h"
+#include "core/beam_score_f32.h"
 
 namespace rbpf {
 
@@ -60,6 +61,7 @@ class ClimbScorer {
       : map_(map),
         scan_(scan),
         window_{p.kernel_size, p.free_cell_check},
+        in_float_(kMatchInSinglePrecision && beam_f32_covers(window_)),
         inv_sigma_(1.0 / p.sigma),
         n_(scan.matched.size()),
         beams_(scan.matched),
@@ -68,6 +70,11 @@ class ClimbScorer {
         kept_(n_),
         scratch_(n_) {
     for (size_t i = 0; i < n_; ++i) index_[i] = static_cast<uint32_t>(i);
+    if (in_float_) {
+      scan_f32_.resize(n_);
+      beams_in_cells(scan.matched.data(), n_, map.delta_m(), scan_f32_.data());
+      beams_f32_ = scan_f32_;
+    }
   }
 
   // The score of the climb's first pose, which becomes the step's pose.
@@ -101,12 +108,14 @@ class ClimbScorer {
     // The sums below round by under n² ulps of 1 each; the margin keeps a
     // neighbour whose exact score could reach must_beat.
     const double cannot_beat = must_beat - 1e-9 * static_cast<double>(n_ + 1);
+    const BeamFrameF32 frame_f32 = in_float_ ? beam_frame_f32(map_, frame) : BeamFrameF32{};
     double d2[kChunk];
     double partial = 0.0;  // the terms so far, in the order scored
     for (size_t j0 = 0; j0 < n_; j0 += chunk) {
       if (partial + static_cast<double>(n_ - j0) < cannot_beat) return partial;
       const size_t m = std::min(chunk, n_ - j0);
-      beam_best_d2(map_, frame, window_, beams_.data() + j0, m, d2);
+      if (in_float_) beam_best_d2_f32(map_, frame_f32, beams_f32_.data() + j0, m, d2);
+      else beam_best_d2(map_, frame, window_, beams_.data() + j0, m, d2);
       for (size_t j = 0; j < m; ++j) {
         const double t = d2[j] != kInfinity ? score_exp(-d2[j] * inv_sigma_) : 0.0;
         terms[index_[j0 + j]] = t;
@@ -128,16 +137,20 @@ class ClimbScorer {
     for (size_t i = 0; i < n_; ++i) {
       const size_t j = static_cast<size_t>(start[bucket(terms_[i])]++);
       index_[j] = static_cast<uint32_t>(i);
-      beams_[j] = scan_.matched[i];
+      if (in_float_) beams_f32_[j] = scan_f32_[i];
+      else beams_[j] = scan_.matched[i];
     }
   }
 
   const GridMap& map_;
   const ScanPoints& scan_;
   const BeamWindow window_;
+  const bool in_float_;  // the float search (core/beam_score_f32.h), on armhf
   const double inv_sigma_;
   const size_t n_;
-  std::vector<BeamPoint> beams_;   // scan_.matched in the order scored
+  std::vector<BeamPoint> beams_;   // scan_.matched in the order scored (double search)
+  std::vector<BeamPointF> scan_f32_;   // scan_.matched in cells (float search)
+  std::vector<BeamPointF> beams_f32_;  // ... in the order scored
   std::vector<uint32_t> index_;    // beams_[j] is scan_.matched[index_[j]]
   std::vector<double> terms_;      // the terms at the step's pose, in scan order
   std::vector<double> kept_;       // ... of the best neighbour so far
@@ -155,15 +168,24 @@ ScoreAndLikelihood ScanMatcher::evaluate(const GridMap& map, const Pose2& robot_
   const double inv_lsigma = 1.0 / p_.lsigma;
   const double no_match_log_likelihood = -0.5 * inv_lsigma;
 
-  // d² per beam (core/beam_score.h), then the sums in beam order.
+  // d² per beam (core/beam_score.h; in float on armhf, core/beam_score_f32.h),
+  // then the sums in beam order.
   constexpr size_t kChunk = 256;
+  const bool in_float = kMatchInSinglePrecision && beam_f32_covers(window);
+  const BeamFrameF32 frame_f32 = in_float ? beam_frame_f32(map, frame) : BeamFrameF32{};
   double d2[kChunk];
+  BeamPointF beams_f32[kChunk];
   double score = 0.0, log_likelihood = 0.0;
   int matched = 0;
   const size_t n = scan.matched.size();
   for (size_t i0 = 0; i0 < n; i0 += kChunk) {
     const size_t m = std::min(kChunk, n - i0);
-    beam_best_d2(map, frame, window, scan.matched.data() + i0, m, d2);
+    if (in_float) {
+      beams_in_cells(scan.matched.data() + i0, m, map.delta_m(), beams_f32);
+      beam_best_d2_f32(map, frame_f32, beams_f32, m, d2);
+    } else {
+      beam_best_d2(map, frame, window, scan.matched.data() + i0, m, d2);
+    }
     for (size_t j = 0; j < m; ++j) {
       if (d2[j] != kInfinity) {
         score += score_exp(-d2[j] * inv_sigma);
