@@ -49,9 +49,10 @@ ARMHF = "arm-linux-gnueabihf"
 
 # Function-name patterns (demangled) of each phase, first match wins.
 PHASES = [
-    # beam_best_d2 holds the scalar path inlined (the SIMD paths stay in their own functions)
+    # beam_best_d2 holds the scalar path inlined (the SIMD paths stay in their own functions);
+    # beam_best_d2_f32 the float NEON path (armhf), window_neon_across its windows across tiles
     ("matching: endpoints and window search",
-     r"scalar_all|window_min|window3|search_cells|lanes_all|window_pair|beam_best_d2"),
+     r"scalar_all|window_min|window3|search_cells|lanes_all|window_pair|beam_best_d2|window_neon|search_all"),
     ("matching: endpoints (SIMD builds)", r"endpoints_"),
     ("matching: score sums and climb", r"ScanMatcher::|ClimbScorer|score_exp|gaussian_proposal"),
     ("loop search and graph", r"CorrelativeMatcher|LoopCloser|PoseGraph|Eigen::"),

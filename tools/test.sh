@@ -9,8 +9,10 @@
 #  4. the boards (docs/BOARDS.md): the armhf (Odroid X2) cross build and its
 #     suite under qemu-arm, the Atom (Eee PC, -march=bonnell) build and its
 #     suite, both without the benchmark logs, and the aarch64 (Raspberry Pi)
-#     build; each packaged .deb maps a short simulated run. About 7 minutes on
-#     2 cores; RBPF_SKIP_CROSS=1 leaves this step out.
+#     build; each packaged .deb maps a short simulated run; and, with the
+#     logs, Intel in full by the armhf build under qemu against the host
+#     (tools/cross-arch.sh: within 0.001 m). About 10 minutes on 2 cores;
+#     RBPF_SKIP_CROSS=1 leaves this step out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
@@ -31,6 +33,7 @@ ctest --preset asan -j "$jobs" --timeout 900 -LE dataset
 
 if [ "${RBPF_SKIP_CROSS:-0}" != 1 ]; then
   tools/cross-test.sh armhf
+  tools/cross-arch.sh
   tools/cross-test.sh aarch64 --build-only
   tools/cross-test.sh atom
 fi

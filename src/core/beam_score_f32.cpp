@@ -94,9 +94,13 @@ inline double window_scalar(const Local& q, const Window3& w, float fx, float fy
 }
 
 #if RBPF_BEAM_F32_NEON
-// One row of the window: the four cells' d², +inf where a cell is empty.
-inline float32x4_t row_d2(const MapCell* row, float32x4_t ax, float32x4_t ay) {
-  const int16x4x3_t v = vld3_s16(reinterpret_cast<const int16_t*>(row));  // mean_x, mean_y, hits
+using tile_window::kBits;
+using tile_window::kMask;
+using tile_window::kNoTile;
+
+// One row of the window, its cells' (mean_x, mean_y, hits) in lanes 0-2
+// (lane 3 ignored): the four cells' d², +inf where a cell is empty.
+inline float32x4_t row_d2(int16x4x3_t v, float32x4_t ax, float32x4_t ay) {
   const float32x4_t px = vaddq_f32(vcvtq_f32_s32(vmovl_s16(v.val[0])), ax);
   const float32x4_t py = vaddq_f32(vcvtq_f32_s32(vmovl_s16(v.val[1])), ay);
   const float32x4_t d2 = vaddq_f32(vmulq_f32(px, px), vmulq_f32(py, py));
@@ -105,19 +109,100 @@ inline float32x4_t row_d2(const MapCell* row, float32x4_t ax, float32x4_t ay) {
   return vbslq_f32(empty, vdupq_n_f32(kNone), d2);
 }
 
+inline int16x4x3_t load_cells(const MapCell* first) {  // four consecutive cells' fields
+  return vld3_s16(reinterpret_cast<const int16_t*>(first));
+}
+
 // window_scalar, the three cells of a row in three lanes of one vector.
-inline double window_neon(const Local& q, const Window3& w, float fx, float fy) {
+inline double window_neon(const Local& q, int16x4x3_t row0, int16x4x3_t row1, int16x4x3_t row2,
+                          float fx, float fy) {
   const float32x4_t offset = vld1q_f32(kOffset);
   const float32x4_t ax = vsubq_f32(offset, vdupq_n_f32(fx));
   const float32x4_t ay = vsubq_f32(offset, vdupq_n_f32(fy));
   const float32x2_t ay01 = vget_low_f32(ay), ay23 = vget_high_f32(ay);
-  float32x4_t best = row_d2(w.rows[0], ax, vdupq_lane_f32(ay01, 0));
-  best = vminq_f32(best, row_d2(w.rows[1], ax, vdupq_lane_f32(ay01, 1)));
-  best = vminq_f32(best, row_d2(w.rows[2], ax, vdupq_lane_f32(ay23, 0)));
+  float32x4_t best = row_d2(row0, ax, vdupq_lane_f32(ay01, 0));
+  best = vminq_f32(best, row_d2(row1, ax, vdupq_lane_f32(ay01, 1)));
+  best = vminq_f32(best, row_d2(row2, ax, vdupq_lane_f32(ay23, 0)));
   const float32x2_t lo = vget_low_f32(best);
   float32x2_t m = vmin_f32(vpmin_f32(lo, lo), vget_high_f32(best));  // lane 0: lanes 0-2's min
   m = vmul_f32(m, vdup_n_f32(q.f.uu));
   return static_cast<double>(vget_lane_f32(m, 0));
+}
+
+// lanes (a, b) shifted by k: a's lanes k..3, then b's 0..k-1.
+template <int k>
+inline int16x4x3_t shifted(int16x4x3_t a, int16x4x3_t b) {
+  int16x4x3_t v;
+  for (int f = 0; f < 3; ++f) v.val[f] = vext_s16(a.val[f], b.val[f], k);
+  return v;
+}
+
+inline const MapCell* cells_of(const GridMap::Tile* t) { return (t ? t : &kNoTile)->cells; }
+
+// A row of the window, cells ix - 1 .. ix + 1 in lanes 0-2, loaded in place
+// from its tiles' rows: `left` holds ix - 1, `right` ix + 1. kShift 0: the
+// four cells from ix - 1; 1 (tile-local ix = 14): the row's last four cells,
+// shifted by one (the fourth cell would be past the row's end); 2, 3 (ix at
+// the border in x: 15 or 0): the last four of the left row and the first
+// four of the right one, shifted together. Every load stays in its tile.
+template <int kShift>
+inline int16x4x3_t row_cells(const MapCell* left, const MapCell* right, int lx) {
+  if (kShift == 0) return load_cells(left + lx - 1);
+  const int16x4x3_t a = load_cells(left + kMask - 3);
+  if (kShift == 1) return shifted<1>(a, a);
+  return shifted<kShift>(a, load_cells(right));
+}
+
+template <int kShift>
+inline double window_rows(const Local& q, const MapCell* const left[3], const MapCell* const right[3],
+                          int lx, float fx, float fy) {
+  return window_neon(q, row_cells<kShift>(left[0], right[0], lx),
+                     row_cells<kShift>(left[1], right[1], lx),
+                     row_cells<kShift>(left[2], right[2], lx), fx, fy);
+}
+
+// window_neon where the window is not read in place from one tile (1 beam
+// in 4). Its (up to four) tiles: the window's own from `cache`, the others
+// looked up once each. Out of line, so that the common case's loop keeps its
+// registers.
+[[gnu::noinline]] double window_neon_across(const Local& q, TileCache& cache, int ix, int iy,
+                                            float fx, float fy) {
+  const int lx = ix & kMask, ly = iy & kMask;
+  const bool x_lo = lx == 0, x_hi = lx == kMask, y_lo = ly == 0, y_hi = ly == kMask;
+  const GridMap::Tile* own = cache(q.tiles, ix, iy);
+  const GridMap::Tile* lower_left = x_lo || y_lo ? q.tiles(ix - 1, iy - 1) : own;
+  const GridMap::Tile* lower_right =
+      !(x_lo || x_hi) ? lower_left : x_hi || y_lo ? q.tiles(ix + 1, iy - 1) : own;
+  const GridMap::Tile* upper_left =
+      !(y_lo || y_hi) ? lower_left : x_lo || y_hi ? q.tiles(ix - 1, iy + 1) : own;
+  const GridMap::Tile* upper_right = !(x_lo || x_hi)   ? upper_left
+                                     : !(y_lo || y_hi) ? lower_right
+                                     : x_hi || y_hi    ? q.tiles(ix + 1, iy + 1)
+                                                       : own;
+  const int ty0 = (iy - 1) >> kBits;
+  const MapCell* left[3];
+  const MapCell* right[3];
+  for (int r = 0; r < 3; ++r) {
+    const int cy = iy - 1 + r;
+    const bool lower = (cy >> kBits) == ty0;
+    const int row = (cy & kMask) << kBits;
+    left[r] = cells_of(lower ? lower_left : upper_left) + row;
+    right[r] = cells_of(lower ? lower_right : upper_right) + row;
+  }
+  if (x_lo) return window_rows<3>(q, left, right, lx, fx, fy);
+  if (x_hi) return window_rows<2>(q, left, right, lx, fx, fy);
+  if (lx == kMask - 1) return window_rows<1>(q, left, right, lx, fx, fy);
+  return window_rows<0>(q, left, right, lx, fx, fy);
+}
+
+// window_neon for the window of cell (ix, iy), in place where it can be.
+inline double window_neon_at(const Local& q, TileCache& cache, int ix, int iy, float fx, float fy) {
+  if (!tile_window::window3_in_place(ix & kMask, iy & kMask))
+    return window_neon_across(q, cache, ix, iy, fx, fy);
+  const MapCell* first = tile_window::window3_first(q.tiles, cache, ix, iy);
+  constexpr int kRow = GridMap::kTileSize;
+  return window_neon(q, load_cells(first), load_cells(first + kRow), load_cells(first + 2 * kRow),
+                     fx, fy);
 }
 
 // Beams [i, i + 4)'s endpoints (endpoint_scalar, one beam per lane).
@@ -161,14 +246,14 @@ void search_all(const GridMap& map, const BeamFrameF32& frame, const BeamPointF*
       for (; i + 4 <= m; i += 4) endpoints_neon(q, b, e, i);
 #endif
     for (; i < m; ++i) endpoint_scalar(q, b[i], e, i);
+#if RBPF_BEAM_F32_NEON
+    if (kNeon) {
+      for (i = 0; i < m; ++i) o[i] = window_neon_at(q, cache, e.ix[i], e.iy[i], e.fx[i], e.fy[i]);
+      continue;
+    }
+#endif
     for (i = 0; i < m; ++i) {
       const Window3 w = tile_window::window3(q.tiles, cache, e.ix[i], e.iy[i], gathered);
-#if RBPF_BEAM_F32_NEON
-      if (kNeon) {
-        o[i] = window_neon(q, w, e.fx[i], e.fy[i]);
-        continue;
-      }
-#endif
       o[i] = window_scalar(q, w, e.fx[i], e.fy[i]);
     }
   }

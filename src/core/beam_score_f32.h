@@ -33,8 +33,11 @@
 // the scalar one) and beam_best_d2_f32_scalar give the same bits: the lanes
 // do the same IEEE float operations in the same order (no FMA:
 // -ffp-contract=off), the scalar twin flushes subnormal results to zero as
-// ARMv7 NEON does, and the nearest cell is a min of numbers >= +0 (any
-// order, any masking, the same bits).
+// ARMv7 NEON does (an output cannot tell: a subnormal d² times u u < 1 is
+// 0 either way; the intermediates stay equal too), and the nearest cell is a
+// min of numbers >= +0 (any order, any masking, the same bits). The NEON
+// path loads each window row with one vld3 in place, across a tile border
+// in x from both tiles (core/tile_window.h has the scalar reads).
 #pragma once
 
 #include <cstddef>

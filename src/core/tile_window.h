@@ -58,12 +58,24 @@ struct Window3 {
 // lies in one.
 Window3 window3_across(const GridMap::TileLookup& tile_of, int ix, int iy, MapCell* g);
 
+// The window around tile-local cell (lx, ly) is read in place from one tile:
+// it lies in the tile, and its last row's fourth cell too.
+inline bool window3_in_place(int lx, int ly) {
+  return window_in_tile(lx, ly, 1) && !(lx == kMask - 1 && ly == kMask - 1);
+}
+
+// Where window3_in_place: the window's first cell (ix - 1, iy - 1); its rows
+// are kSize cells apart.
+inline const MapCell* window3_first(const GridMap::TileLookup& tile_of, TileCache& cache, int ix,
+                                    int iy) {
+  const GridMap::Tile* t = cache(tile_of, ix, iy);
+  return (t ? t : &kNoTile)->cells + (((iy & kMask) - 1) << kBits) + (ix & kMask) - 1;
+}
+
 inline Window3 window3(const GridMap::TileLookup& tile_of, TileCache& cache, int ix, int iy,
                        MapCell* g) {
-  const int lx = ix & kMask, ly = iy & kMask;
-  if (window_in_tile(lx, ly, 1) && !(lx == kMask - 1 && ly == kMask - 1)) {
-    const GridMap::Tile* t = cache(tile_of, ix, iy);
-    const MapCell* first = (t ? t : &kNoTile)->cells + ((ly - 1) << kBits) + lx - 1;
+  if (window3_in_place(ix & kMask, iy & kMask)) {
+    const MapCell* first = window3_first(tile_of, cache, ix, iy);
     return {{first, first + kSize, first + 2 * kSize}};
   }
   return window3_across(tile_of, ix, iy, g);

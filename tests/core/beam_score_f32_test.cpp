@@ -174,8 +174,8 @@ TEST(BeamScoreF32Test, MissingTilesBeamsOffTheMapAndAnEmptyMap) {
 
 TEST(BeamScoreF32Test, SubnormalFrameAndTinyBeams) {
   // A laser a subnormal float's distance from its cell centre, a heading
-  // whose cosine is ~1e-17, and beams of ~1e-30 cells: ARMv7 NEON flushes
-  // these to zero, and so must the twin.
+  // whose cosine is ~1e-17, and beams of ~1e-30 cells: intermediates that
+  // ARMv7 NEON flushes to zero (and the twin with it). The outputs agree.
   GridMap map(kDelta);
   for (int i = -20; i <= 20; ++i) map.add_endpoint(0.05 * i, 0.0), map.add_endpoint(0.0, 0.05 * i);
   std::vector<BeamPoint> beams;

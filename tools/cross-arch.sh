@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Across architectures (issue #18, docs/BOARDS.md "armhf against the host"):
+# maps the Intel Research Lab log in full with the armhf build under qemu-arm
+# (which matches in single precision) and with the host build (double), the
+# same settings and seed, and fails if their translational errors (Kümmerle
+# et al.'s metric) differ by more than 0.001 m.
+#   tools/cross-arch.sh [--seeds "0 1 2"] [--threads N] [--tolerance M]
+# Needs build/ (tools/build.sh) and build-armhf/ (tools/cross-test.sh armhf).
+# The log comes from $RBPF_DATASETS or ../shared/datasets; without it the
+# check is skipped with a message. About 3 minutes a seed under qemu here.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seeds="0" threads=2 tolerance=0.001
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seeds) seeds=$2; shift 2 ;;
+    --threads) threads=$2; shift 2 ;;
+    --tolerance) tolerance=$2; shift 2 ;;
+    *) echo "tools/cross-arch.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+done
+data=${RBPF_DATASETS:-../shared/datasets}
+if [ ! -f "$data/intel.clf.gz" ] || [ ! -f "$data/intel.relations" ]; then
+  echo "cross-arch: SKIPPED, no intel.clf.gz and intel.relations in $data (set RBPF_DATASETS)"
+  exit 0
+fi
+host=build/src/app/rbpf-slam board=build-armhf/src/app/rbpf-slam
+for b in "$host" "$board"; do
+  [ -x "$b" ] || { echo "cross-arch: $b is missing (tools/build.sh, tools/cross-test.sh armhf)" >&2; exit 1; }
+done
+triplet=arm-linux-gnueabihf sysroot=$PWD/build-sysroot/armhf
+emulator=(qemu-arm -L /usr/$triplet -cpu cortex-a9
+          -E "LD_LIBRARY_PATH=/usr/$triplet/lib:$sysroot/lib/$triplet:$sysroot/usr/lib/$triplet")
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+gunzip -c "$data/intel.clf.gz" > "$scratch/intel.clf"
+error() { "$host" eval --relations "$data/intel.relations" "$1" | awk '/translational error/ { print $3 }'; }
+failed=0
+for seed in $seeds; do
+  start=$SECONDS
+  "$host" map "$scratch/intel.clf" --out "$scratch/host-$seed" --seed "$seed" --threads "$threads" --quiet > /dev/null
+  "${emulator[@]}" "$board" map "$scratch/intel.clf" --out "$scratch/armhf-$seed" --seed "$seed" \
+    --threads "$threads" --quiet > /dev/null
+  e_host=$(error "$scratch/host-$seed/trajectory.txt") e_board=$(error "$scratch/armhf-$seed/trajectory.txt")
+  verdict=$(awk -v a="$e_board" -v b="$e_host" -v t="$tolerance" \
+    'BEGIN { d = a - b; printf "%+.4f m", d; exit !(d <= t && d >= -t) }') && ok=1 || ok=0
+  echo "cross-arch: Intel, seed $seed: armhf (float, qemu) $e_board m, host (double) $e_host m, difference $verdict ($((SECONDS - start)) s)"
+  [ "$ok" = 1 ] || { echo "FAIL: armhf maps Intel more than $tolerance m off the host (seed $seed)" >&2; failed=1; }
+done
+exit "$failed"
