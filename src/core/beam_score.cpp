@@ -106,7 +106,7 @@ inline double window3_min(const Search& q, const Window3& w, double ex, double e
 
 // The default window's search (kernel_size 1, no free-cell check).
 inline double search3(const Search& q, TileCache& cache, double ex, double ey, int ix, int iy) {
-  MapCell g[12];
+  MapCell g[9];
   const Window3 w = window3(q.tiles, cache, ix, iy, g);
   return window3_min(q, w, ex, ey, ix, iy);
 }
@@ -298,7 +298,7 @@ void lanes_all(const Search& q, const BeamPoint* beams, size_t n, double* out) {
   double ex[kBlock], ey[kBlock];
   int ix[kBlock], iy[kBlock];
   Window3 win[kBlock];
-  MapCell gathered[kBlock][12];  // the copies of windows across tile borders
+  MapCell gathered[kBlock][9];  // the copies of windows across tile borders
   const GridMap::TileLookup tiles = q.tiles;
   TileCache cache;
   for (size_t i0 = 0; i0 < n; i0 += kBlock) {

@@ -195,11 +195,14 @@ inline double window_rows(const Local& q, const MapCell* const left[3], const Ma
   return window_rows<0>(q, left, right, lx, fx, fy);
 }
 
-// window_neon for the window of cell (ix, iy), in place where it can be.
+// window_neon for the window of cell (ix, iy): in place from one tile where
+// its rows and the last row's fourth cell lie in the tile.
 inline double window_neon_at(const Local& q, TileCache& cache, int ix, int iy, float fx, float fy) {
-  if (!tile_window::window3_in_place(ix & kMask, iy & kMask))
+  const int lx = ix & kMask, ly = iy & kMask;
+  if (!tile_window::window_in_tile(lx, ly, 1) || (lx == kMask - 1 && ly == kMask - 1))
     return window_neon_across(q, cache, ix, iy, fx, fy);
-  const MapCell* first = tile_window::window3_first(q.tiles, cache, ix, iy);
+  const GridMap::Tile* t = cache(q.tiles, ix, iy);
+  const MapCell* first = cells_of(t) + ((ly - 1) << kBits) + lx - 1;
   constexpr int kRow = GridMap::kTileSize;
   return window_neon(q, load_cells(first), load_cells(first + kRow), load_cells(first + 2 * kRow),
                      fx, fy);
@@ -234,7 +237,7 @@ void search_all(const GridMap& map, const BeamFrameF32& frame, const BeamPointF*
                 double* out) {
   const Local q{map.tile_lookup(), frame};
   TileCache cache;
-  MapCell gathered[12];
+  MapCell gathered[9];
   Endpoints e;
   for (size_t i0 = 0; i0 < n; i0 += kBlock) {
     const BeamPointF* b = beams + i0;

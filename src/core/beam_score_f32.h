@@ -63,7 +63,7 @@ extern const bool kMatchInSinglePrecision;
 // The windows the float search covers; others take the double search.
 inline bool beam_f32_covers(const BeamWindow& w) { return w.kernel_size == 1 && !w.free_cell_check; }
 
-// out[i] = beams[i]'s endpoint (x, y) / delta_m, rounded to float (subnormals to 0).
+// out[i] = beams[i]'s endpoint (x, y) times 1 / delta_m, rounded to float (subnormals to 0).
 void beams_in_cells(const BeamPoint* beams, size_t n, double delta_m, BeamPointF* out);
 
 // The laser's frame as the float search takes it: its cell o and the rest

@@ -1,8 +1,7 @@
-// The 3x3 window of map cells around a beam endpoint's cell, as the beam
-// searches read it (core/beam_score.h in double, core/beam_score_f32.h in
-// float): three row pointers, each to four consecutive readable cells, the
-// first three of which are the window's row (the fourth is there so that a
-// four-lane vector load of a row stays in memory the row's tile owns).
+// The 3x3 window of map cells around a beam endpoint's cell, as the scalar
+// and double-lane beam searches read it (core/beam_score.h in double, the
+// scalar twin of core/beam_score_f32.h in float): three row pointers, and
+// the tile cache they share.
 #pragma once
 
 #include <limits>
@@ -41,52 +40,27 @@ struct TileCache {
 
 inline const GridMap::Tile kNoTile{};  // all empty: stands in for a tile never written
 
-// rows[r] points at cell (ix - 1, iy - 1 + r) followed by its row's next two
-// cells and one more readable cell (of the same tile, or a copy).
+// rows[r] points at the cell (ix - 1, iy - 1 + r), the first of that row's
+// three cells, which are consecutive: in their tile, or in a gathered copy
+// where the row crosses a tile border in x.
 struct Window3 {
   const MapCell* rows[3];
 };
 
 // The 3x3 window around cell (ix, iy), read in place wherever its rows do not
 // cross a tile border in x: inside one tile (about 3 beams in 4 with 16-cell
-// tiles), or across a border in y only (each row in its own tile). A row is
-// copied into `g` (4 cells a row, 12 in all; the fourth an empty cell) from
-// its two tiles where it crosses a border in x (1 beam in 8), or where its
-// fourth cell would lie past its tile's last cell (tile-local row 15 with
-// lx = 14: 1 beam in 256); every tile is looked up once. A tile never
-// written reads as empty cells. `cache` serves the window's tile where it
-// lies in one.
-Window3 window3_across(const GridMap::TileLookup& tile_of, int ix, int iy, MapCell* g);
-
-// The window around tile-local cell (lx, ly) is read in place from one tile:
-// it lies in the tile, and its last row's fourth cell too.
-inline bool window3_in_place(int lx, int ly) {
-  return window_in_tile(lx, ly, 1) && !(lx == kMask - 1 && ly == kMask - 1);
-}
-
-// Where window3_in_place: the window's first cell (ix - 1, iy - 1); its rows
-// are kSize cells apart.
-inline const MapCell* window3_first(const GridMap::TileLookup& tile_of, TileCache& cache, int ix,
-                                    int iy) {
-  const GridMap::Tile* t = cache(tile_of, ix, iy);
-  return (t ? t : &kNoTile)->cells + (((iy & kMask) - 1) << kBits) + (ix & kMask) - 1;
-}
-
+// tiles), or across a border in y only (each row in its own tile). Rows across
+// a border in x (1 beam in 8) are copied into `g` (3 cells a row) from their
+// two tiles; every tile is looked up once. A tile never written reads as
+// empty cells. `cache` serves the window's tile where it lies in one.
 inline Window3 window3(const GridMap::TileLookup& tile_of, TileCache& cache, int ix, int iy,
                        MapCell* g) {
-  if (window3_in_place(ix & kMask, iy & kMask)) {
-    const MapCell* first = window3_first(tile_of, cache, ix, iy);
+  const int lx = ix & kMask, ly = iy & kMask;
+  if (window_in_tile(lx, ly, 1)) {
+    const GridMap::Tile* t = cache(tile_of, ix, iy);
+    const MapCell* first = (t ? t : &kNoTile)->cells + ((ly - 1) << kBits) + lx - 1;
     return {{first, first + kSize, first + 2 * kSize}};
   }
-  return window3_across(tile_of, ix, iy, g);
-}
-
-// window3 where the window is not read from one tile in place: out of line,
-// so that the common case's loop keeps its registers.
-[[gnu::noinline]] inline Window3 window3_across(const GridMap::TileLookup& tile_of, int ix, int iy,
-                                                MapCell* g) {
-  const int lx = ix & kMask, ly = iy & kMask;
-  const bool fourth_past_end = lx == kMask - 1;  // ... where the row is its tile's last
   const bool split_x = lx == 0 || lx == kMask, split_y = ly == 0 || ly == kMask;
   const GridMap::Tile* lower_left = tile_of(ix - 1, iy - 1);
   const GridMap::Tile* upper_left = split_y ? tile_of(ix - 1, iy + 1) : lower_left;
@@ -100,18 +74,17 @@ inline Window3 window3(const GridMap::TileLookup& tile_of, TileCache& cache, int
     const bool lower = (cy >> kBits) == ty0;
     const GridMap::Tile* left = lower ? lower_left : upper_left;
     const int row = (cy & kMask) << kBits;
-    if (!split_x && !(fourth_past_end && (cy & kMask) == kMask)) {
+    if (!split_x) {
       w.rows[r] = (left ? left : &kNoTile)->cells + row + ((ix - 1) & kMask);
       continue;
     }
     const GridMap::Tile* right = lower ? lower_right : upper_right;
-    MapCell* copy = g + 4 * r;
+    MapCell* copy = g + 3 * r;
     for (int c = 0; c < 3; ++c) {
       const int cx = ix - 1 + c;
       const GridMap::Tile* t = (cx >> kBits) == tx0 ? left : right;
       copy[c] = t ? t->cells[row | (cx & kMask)] : MapCell{};
     }
-    copy[3] = MapCell{};
     w.rows[r] = copy;
   }
   return w;

@@ -2,8 +2,8 @@
 // (NEON on armhf) equals the scalar float twin bit for bit on hand-built cases
 // at cell and tile borders, on missing tiles, beams off the map, every beam
 // count up to 37, subnormal frames and random maps; it agrees with the double
-// search to float rounding (a few ulps of the beam's length); and a map 1e7 m from the origin scores as the same
-// map at the origin does.
+// search to float rounding (a few ulps of the beam's length); and a map 1e7 m
+// from the origin scores as the same map at the origin does.
 #include "core/beam_score_f32.h"
 
 #include <gtest/gtest.h>
@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "beam_cases.h"
 #include "core/beam_score.h"
 #include "core/grid_map.h"
 #include "core/pose.h"
@@ -26,30 +27,12 @@
 namespace rbpf {
 namespace {
 
+using test::beams_to;
+using test::bits;
+using test::frame_of;
+
 constexpr double kDelta = 0.05;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-uint64_t bits(double v) {
-  uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-
-BeamFrame frame_of(const Pose2& laser) {
-  return {laser.x, laser.y, std::cos(laser.theta), std::sin(laser.theta)};
-}
-
-// Beams whose laser-frame endpoints are the given world points seen from `f`.
-std::vector<BeamPoint> beams_to(const BeamFrame& f,
-                                const std::vector<std::pair<double, double>>& w) {
-  std::vector<BeamPoint> beams;
-  for (const auto& [x, y] : w) {
-    const double dx = x - f.x, dy = y - f.y;
-    const double bx = f.c * dx + f.s * dy, by = -f.s * dx + f.c * dy;
-    beams.push_back({bx, by, 0.9 * bx, 0.9 * by});
-  }
-  return beams;
-}
 
 // The float search's d² for `beams`: the build's path, and the twin's into `twin`.
 std::vector<double> search_f32(const GridMap& map, const BeamFrame& f,
@@ -148,15 +131,8 @@ TEST(BeamScoreF32Test, CellAndTileBorders) {
 
 TEST(BeamScoreF32Test, MissingTilesBeamsOffTheMapAndAnEmptyMap) {
   constexpr int kT = GridMap::kTileSize;
-  GridMap map(kDelta);
-  for (int ix = 0; ix < kT; ++ix)
-    for (int iy = 0; iy < kT; ++iy) {
-      map.add_endpoint(ix * kDelta, iy * kDelta);
-      map.add_endpoint((ix + kT) * kDelta + 0.01, (iy + kT) * kDelta - 0.01);
-    }
-  std::vector<std::pair<double, double>> points;
-  for (int ix = -2; ix <= 2 * kT + 1; ++ix)
-    for (int iy = -2; iy <= 2 * kT + 1; ++iy) points.push_back({ix * kDelta, iy * kDelta});
+  const GridMap map = test::diagonal_tiles_map(kDelta);
+  std::vector<std::pair<double, double>> points = test::diagonal_tiles_points(kDelta);
   for (int i = 0; i < 40; ++i) points.push_back({-500.0 - 30 * i, 400.0 * i});
   const std::vector<BeamPoint> beams = beams_to({}, points);
   expect_twins(map, {}, beams, "tiles");

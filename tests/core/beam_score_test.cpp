@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "beam_cases.h"
 #include "core/grid_map.h"
 #include "core/pose.h"
 #include "core/scan_points.h"
@@ -24,18 +25,12 @@
 namespace rbpf {
 namespace {
 
+using test::beams_to;
+using test::bits;
+using test::frame_of;
+
 constexpr double kDelta = 0.05;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-uint64_t bits(double v) {
-  uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-
-BeamFrame frame_of(const Pose2& laser) {
-  return {laser.x, laser.y, std::cos(laser.theta), std::sin(laser.theta)};
-}
 
 // Every path on the same input: the reference's bits for every beam.
 void expect_same(const GridMap& map, const BeamFrame& f, const BeamWindow& w,
@@ -50,18 +45,6 @@ void expect_same(const GridMap& map, const BeamFrame& f, const BeamWindow& w,
     EXPECT_EQ(bits(reference[i]), bits(simd[i])) << what << ", beam " << i;
     EXPECT_EQ(bits(reference[i]), bits(scalar[i])) << what << ", scalar, beam " << i;
   }
-}
-
-// Beams whose laser-frame endpoints are the given world points seen from `f`.
-std::vector<BeamPoint> beams_to(const BeamFrame& f,
-                                const std::vector<std::pair<double, double>>& w) {
-  std::vector<BeamPoint> beams;
-  for (const auto& [x, y] : w) {
-    const double dx = x - f.x, dy = y - f.y;
-    const double bx = f.c * dx + f.s * dy, by = -f.s * dx + f.c * dy;
-    beams.push_back({bx, by, 0.9 * bx, 0.9 * by});
-  }
-  return beams;
 }
 
 TEST(BeamScoreTest, BuildUsesTheExpectedPath) {
@@ -137,15 +120,8 @@ TEST(BeamScoreTest, WindowsAcrossTileCornersNextToMissingTiles) {
   // (up to the fixed-point mean), one ending a cell beyond the written tiles
   // still finds the border cell, 5 cm away.
   constexpr int kT = GridMap::kTileSize;
-  GridMap map(kDelta);
-  for (int ix = 0; ix < kT; ++ix)
-    for (int iy = 0; iy < kT; ++iy) {
-      map.add_endpoint(ix * kDelta, iy * kDelta);
-      map.add_endpoint((ix + kT) * kDelta + 0.01, (iy + kT) * kDelta - 0.01);
-    }
-  std::vector<std::pair<double, double>> points;
-  for (int ix = -2; ix <= 2 * kT + 1; ++ix)
-    for (int iy = -2; iy <= 2 * kT + 1; ++iy) points.push_back({ix * kDelta, iy * kDelta});
+  const GridMap map = test::diagonal_tiles_map(kDelta);
+  std::vector<std::pair<double, double>> points = test::diagonal_tiles_points(kDelta);
   const BeamFrame f{};
   const std::vector<BeamPoint> beams = beams_to(f, points);
   expect_same(map, f, {}, beams, "tile corners");
