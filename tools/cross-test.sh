@@ -72,15 +72,22 @@ run=("${emulator[@]}" "$scratch/root/usr/bin/rbpf-slam")
 "${run[@]}" simulate --out "$scratch/sim/office.clf" --duration 60 > /dev/null
 "${run[@]}" map "$scratch/sim/office.clf" --out "$scratch/map" --particles 8 --seed 1
 "${run[@]}" eval --relations "$scratch/sim/office.relations" "$scratch/map/trajectory.txt"
-# Across architectures (issue #18): the same run by the host build (tools/build.sh)
-# gives the same trajectory, byte for byte today (every beam-search path does the
-# same IEEE double operations); should a build ever differ, its error must stay
-# within 0.005 m of the host's (a changed last bit grows into a different run of the filter).
+# Across architectures (issue #18): the same run by the host build (tools/build.sh).
+# aarch64 and the Atom give the host's trajectory byte for byte (every double
+# beam-search path does the same IEEE double operations); armhf matches in single
+# precision (docs/BOARDS.md) and may differ: a build's error must stay within
+# 0.005 m of the host's (a changed last bit grows into a different run of the filter).
 host=build/src/app/rbpf-slam
 if [ -x "$host" ]; then
   "$host" map "$scratch/sim/office.clf" --out "$scratch/host" --particles 8 --seed 1 > /dev/null
-  error() { "$host" eval --relations "$scratch/sim/office.relations" "$1" | awk '/translational error/ { print $3 }'; }
-  e_board=$(error "$scratch/map/trajectory.txt") e_host=$(error "$scratch/host/trajectory.txt")
+  error() {
+    local e
+    e=$("$host" eval --relations "$scratch/sim/office.relations" "$1" | awk '/translational error/ { print $3 }')
+    [[ "$e" =~ ^[0-9]+\.[0-9]+$ ]] || { echo "cross-architecture: no translational error for $1" >&2; return 1; }
+    echo "$e"
+  }
+  e_board=$(error "$scratch/map/trajectory.txt")
+  e_host=$(error "$scratch/host/trajectory.txt")
   if cmp -s "$scratch/map/trajectory.txt" "$scratch/host/trajectory.txt"; then
     echo "cross-architecture: $target and the host give identical trajectories ($e_board m)"
   else

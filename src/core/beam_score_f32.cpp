@@ -195,12 +195,11 @@ inline double window_rows(const Local& q, const MapCell* const left[3], const Ma
   return window_rows<0>(q, left, right, lx, fx, fy);
 }
 
-// window_neon for the window of cell (ix, iy): in place from one tile where
-// its rows and the last row's fourth cell lie in the tile.
+// window_neon for the window of cell (ix, iy), in place from one tile where
+// beam_f32_window_in_place.
 inline double window_neon_at(const Local& q, TileCache& cache, int ix, int iy, float fx, float fy) {
   const int lx = ix & kMask, ly = iy & kMask;
-  if (!tile_window::window_in_tile(lx, ly, 1) || (lx == kMask - 1 && ly == kMask - 1))
-    return window_neon_across(q, cache, ix, iy, fx, fy);
+  if (!beam_f32_window_in_place(lx, ly)) return window_neon_across(q, cache, ix, iy, fx, fy);
   const GridMap::Tile* t = cache(q.tiles, ix, iy);
   const MapCell* first = cells_of(t) + ((ly - 1) << kBits) + lx - 1;
   constexpr int kRow = GridMap::kTileSize;

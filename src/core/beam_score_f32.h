@@ -29,7 +29,7 @@
 // neighbouring window (the same map scored in double and float then differs
 // for that beam); at 1e7 m from the origin as at it.
 //
-// beam_best_d2_f32 (the NEON path on ARM NEON builds with RBPF_SIMD, else
+// beam_best_d2_f32 (the NEON path on ARMv7 NEON builds with RBPF_SIMD, else
 // the scalar one) and beam_best_d2_f32_scalar give the same bits: the lanes
 // do the same IEEE float operations in the same order (no FMA:
 // -ffp-contract=off), the scalar twin flushes subnormal results to zero as
@@ -62,6 +62,16 @@ extern const bool kMatchInSinglePrecision;
 
 // The windows the float search covers; others take the double search.
 inline bool beam_f32_covers(const BeamWindow& w) { return w.kernel_size == 1 && !w.free_cell_check; }
+
+// The NEON path reads the window of a cell at tile-local (lx, ly) in place,
+// three rows of four cells from one tile, where this holds: the window lies
+// in the tile and its last row's fourth cell too (not past the tile's last
+// cell, which (14, 14) would read). Elsewhere it loads each row from the
+// last four cells of a tile's row and the first four of the next tile's.
+inline bool beam_f32_window_in_place(int lx, int ly) {
+  constexpr int kLast = GridMap::kTileSize - 1;
+  return lx >= 1 && lx <= kLast - 1 && ly >= 1 && ly <= kLast - 1 && !(lx == kLast - 1 && ly == kLast - 1);
+}
 
 // out[i] = beams[i]'s endpoint (x, y) times 1 / delta_m, rounded to float (subnormals to 0).
 void beams_in_cells(const BeamPoint* beams, size_t n, double delta_m, BeamPointF* out);

@@ -64,7 +64,7 @@ class ClimbScorer {
         in_float_(kMatchInSinglePrecision && beam_f32_covers(window_)),
         inv_sigma_(1.0 / p.sigma),
         n_(scan.matched.size()),
-        beams_(scan.matched),
+        beams_(in_float_ ? std::vector<BeamPoint>() : scan.matched),
         index_(n_),
         terms_(n_),
         kept_(n_),
@@ -148,7 +148,7 @@ class ClimbScorer {
   const bool in_float_;  // the float search (core/beam_score_f32.h), on armhf
   const double inv_sigma_;
   const size_t n_;
-  std::vector<BeamPoint> beams_;   // scan_.matched in the order scored (double search)
+  std::vector<BeamPoint> beams_;   // scan_.matched in the order scored (double search; else empty)
   std::vector<BeamPointF> scan_f32_;   // scan_.matched in cells (float search)
   std::vector<BeamPointF> beams_f32_;  // ... in the order scored
   std::vector<uint32_t> index_;    // beams_[j] is scan_.matched[index_[j]]

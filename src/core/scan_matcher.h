@@ -14,7 +14,9 @@
 //     score(x)  = Σ_beams exp(-d² / sigma)            (beams with a match)
 //     log p(z|x) = Σ_beams -d² / lsigma, or -0.5 / lsigma for a beam with no match.
 // The d² of every beam come from core/beam_score.h (SIMD where the target has
-// it, bitwise the same as scalar); the sums are taken in beam order.
+// it, bitwise the same as scalar), or in the armhf build from the float
+// search of core/beam_score_f32.h (the default window; float rounding, not
+// the double's bits); the sums are taken in beam order, in double.
 //
 // match() climbs the score from the motion-model sample: it tries ±lstep in x
 // and y and ±astep in θ, moves to the best neighbour while the score improves,

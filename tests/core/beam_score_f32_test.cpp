@@ -80,6 +80,25 @@ TEST(BeamScoreF32Test, CoversTheDefaultWindowOnly) {
   EXPECT_FALSE(beam_f32_covers({2, false}));
 }
 
+TEST(BeamScoreF32Test, InPlaceLoadsStayInTheirTile) {
+  // Where the NEON path loads a window in place (three rows of four cells
+  // from the cell (lx - 1, ly - 1) on), every cell it reads is one of the
+  // tile's 256; the window's own nine cells are too. The only such window
+  // whose fourth cell would not be, (14, 14), is loaded across instead.
+  constexpr int kT = GridMap::kTileSize;
+  int in_place = 0;
+  for (int lx = 0; lx < kT; ++lx)
+    for (int ly = 0; ly < kT; ++ly) {
+      if (!beam_f32_window_in_place(lx, ly)) continue;
+      ++in_place;
+      EXPECT_TRUE(lx >= 1 && lx <= kT - 2 && ly >= 1 && ly <= kT - 2) << lx << ", " << ly;
+      const int first = (ly - 1) * kT + lx - 1, last = (ly + 1) * kT + lx - 1 + 3;
+      EXPECT_GE(first, 0) << lx << ", " << ly;
+      EXPECT_LT(last, kT * kT) << lx << ", " << ly;
+    }
+  EXPECT_EQ((kT - 2) * (kT - 2) - 1, in_place);
+}
+
 TEST(BeamScoreF32Test, HandBuiltCase) {
   // Cell (20, 0) holds 1.0 and 1.02 (mean 1.01): a beam at 1.0 is 1 cm off,
   // d² = 1e-4 up to the fixed-point mean (< 1 µm) and float rounding.
