@@ -7,7 +7,8 @@
 #   tools/cross-arch.sh [--seeds "0 1 2"] [--threads N] [--tolerance M]
 # Needs build/ (tools/build.sh) and build-armhf/ (tools/cross-test.sh armhf).
 # The log comes from $RBPF_DATASETS or ../shared/datasets; without it the
-# check is skipped with a message. About 3 minutes a seed under qemu here.
+# check is skipped with a message. About 4 minutes a seed under qemu here
+# (2 threads; 8 at 1 thread on a loaded machine).
 set -euo pipefail
 usage() { echo "usage: tools/cross-arch.sh [--seeds \"0 1 2\"] [--threads N] [--tolerance M]" >&2; exit 2; }
 data=${RBPF_DATASETS:-}

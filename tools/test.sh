@@ -11,7 +11,7 @@
 #     suite, both without the benchmark logs, and the aarch64 (Raspberry Pi)
 #     build; each packaged .deb maps a short simulated run; and, with the
 #     logs, Intel in full by the armhf build under qemu against the host
-#     (tools/cross-arch.sh: within 0.001 m). About 10 minutes on 2 cores;
+#     (tools/cross-arch.sh: within 0.001 m). About 28 minutes on 2 cores;
 #     RBPF_SKIP_CROSS=1 leaves this step out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
