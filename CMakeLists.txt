@@ -24,6 +24,15 @@ if(RBPF_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
 
+# A compiler cache when there is one: a fresh clone on the same machine
+# reuses the objects of earlier builds (paths are hashed relative to the
+# clone, so a clone elsewhere hits too).
+find_program(RBPF_CCACHE ccache)
+if(RBPF_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER
+      ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${RBPF_CCACHE})
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No fused multiply-add contraction: GCC fuses a*b+c on FMA targets (aarch64)
 # by default, even with -std=c++17, which changes the last bit. Off, every

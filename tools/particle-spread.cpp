@@ -22,8 +22,8 @@
 #include <CLI/CLI.hpp>
 
 #include "app/slam_options.h"
-#include "core/particle_filter.h"
-#include "core/trajectory_tree.h"
+#include "core/filter/particle_filter.h"
+#include "core/trajectory/trajectory_tree.h"
 #include "io/carmen_reader.h"
 #include "io/evaluator.h"
 #include "io/relations.h"

@@ -174,7 +174,7 @@ def main():
     lines += ["", "Notes:", "",
               "- Trajectory: the best particle's path at every update (after loop closure, the optimised",
               "  path); scans between two updates are placed from both neighbouring updates with odometry",
-              "  and blended by time (`core/trajectory_interpolation.h`).",
+              "  and blended by time (`core/trajectory/trajectory_interpolation.h`).",
               "- `longest update` is the filter update plus its loop search and optimisation.",
               "- Times are wall-clock on a shared machine: compare ratios from one run only",
               "  (`tools/benchmark.py` for speed-ups)."]

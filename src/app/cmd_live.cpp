@@ -16,8 +16,8 @@
 #include "app/commands.h"
 #include "app/mapping_session.h"
 #include "app/slam_options.h"
-#include "core/laser_scan.h"
-#include "core/corrected_odometry.h"
+#include "core/common/laser_scan.h"
+#include "core/odometry/corrected_odometry.h"
 #include "lcm/live_input.h"
 #include "lcm/robot_pose_publisher.h"
 

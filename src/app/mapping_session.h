@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/particle_filter.h"
+#include "core/filter/particle_filter.h"
 #include "core/slam_pipeline.h"
 #include "core/slam_config.h"
 #include "lcm/slam_publisher.h"

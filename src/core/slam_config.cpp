@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/pose.h"
+#include "core/common/pose.h"
 
 namespace rbpf {
 namespace {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "core/motion_noise.h"
-#include "core/proposal_params.h"
-#include "core/scan_matcher_params.h"
+#include "core/filter/motion_noise.h"
+#include "core/filter/proposal_params.h"
+#include "core/matching/scan_matcher_params.h"
 
 namespace rbpf {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "core/trajectory_tree.h"
+#include "core/trajectory/trajectory_tree.h"
 
 namespace rbpf {
 

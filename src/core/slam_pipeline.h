@@ -8,9 +8,9 @@
 
 #include <vector>
 
-#include "core/loop_closer.h"
-#include "core/path_refinement.h"
-#include "core/particle_filter.h"
+#include "core/backend/loop_closer.h"
+#include "core/backend/path_refinement.h"
+#include "core/filter/particle_filter.h"
 #include "core/slam_config.h"
 
 namespace rbpf {

@@ -16,7 +16,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/laser_scan.h"
+#include "core/common/laser_scan.h"
 
 namespace rbpf {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "core/laser_scan.h"
+#include "core/common/laser_scan.h"
 #include "io/carmen_parser.h"
 
 namespace rbpf {

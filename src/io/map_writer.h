@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "core/map_image.h"
+#include "core/map/map_image.h"
 
 namespace rbpf {
 

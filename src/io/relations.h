@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/pose.h"
+#include "core/common/pose.h"
 
 namespace rbpf {
 

@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "core/pose.h"
+#include "core/common/pose.h"
 
 namespace rbpf {
 
-// TimedPose is defined in core/pose.h.
+// TimedPose is defined in core/common/pose.h.
 
 // Throws std::runtime_error naming the path if it cannot be written.
 void write_trajectory(const std::string& path, const std::vector<TimedPose>& poses);

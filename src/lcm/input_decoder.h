@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/pose.h"
+#include "core/common/pose.h"
 
 namespace rbpf {
 

@@ -2,7 +2,7 @@
 //
 // A receive thread handles LCM and never waits for the filter. Odometry goes
 // into an OdometryBuffer; each laser message, at its time t = utime +
-// laser_time_offset_s, gets the odometry interpolated at t (core/odometry_buffer.h).
+// laser_time_offset_s, gets the odometry interpolated at t (core/odometry/odometry_buffer.h).
 // A scan newer than the newest odometry waits for the next message, at most
 // odometry_wait_s of wall time; then it is extrapolated if it lies within
 // max_extrapolation_s of the newest, else dropped. Scans older than the
@@ -30,9 +30,9 @@
 #include <string>
 #include <thread>
 
-#include "core/laser_scan.h"
-#include "core/odometry_buffer.h"
-#include "core/time_offset_fit.h"
+#include "core/common/laser_scan.h"
+#include "core/odometry/odometry_buffer.h"
+#include "core/odometry/time_offset_fit.h"
 #include "lcm/input_decoder.h"
 
 namespace lcm {

@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/map_image.h"
+#include "core/map/map_image.h"
 
 namespace rbpf {
 

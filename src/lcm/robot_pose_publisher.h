@@ -1,5 +1,5 @@
 // RobotPosePublisher: the corrected robot pose at the odometry's rate, for a
-// navigation stack (core/corrected_odometry.h says how it is corrected).
+// navigation stack (core/odometry/corrected_odometry.h says how it is corrected).
 //
 // Every odometry message LiveInput accepts is moved by the latest filter
 // correction and published as rbpf_lcm.pose_estimate_t on its channel
@@ -16,7 +16,7 @@
 #include <mutex>
 #include <string>
 
-#include "core/corrected_odometry.h"
+#include "core/odometry/corrected_odometry.h"
 #include "lcm/input_decoder.h"
 
 namespace lcm {

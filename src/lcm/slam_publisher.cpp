@@ -6,7 +6,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "core/corrected_odometry.h"
+#include "core/odometry/corrected_odometry.h"
 #include "lcm/input_decoder.h"
 #include "lcm/tile_codec.h"
 #include "rbpf_lcm/loop_closure_t.hpp"

@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "core/loop_closer.h"
-#include "core/map_image.h"
-#include "core/particle_filter.h"
+#include "core/backend/loop_closer.h"
+#include "core/map/map_image.h"
+#include "core/filter/particle_filter.h"
 #include "lcm/map_tiler.h"
 
 namespace lcm {

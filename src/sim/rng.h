@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/pose.h"
+#include "core/common/pose.h"
 
 namespace rbpf::sim_detail {
 

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/pose.h"
+#include "core/common/pose.h"
 #include "sim/world.h"
 
 namespace rbpf::sim_detail {

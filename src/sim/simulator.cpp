@@ -57,8 +57,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "core/laser_scan.h"
-#include "core/pose.h"
+#include "core/common/laser_scan.h"
+#include "core/common/pose.h"
 #include "io/carmen_writer.h"
 #include "io/relations.h"
 #include "io/trajectory_io.h"

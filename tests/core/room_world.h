@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "core/laser_scan.h"
-#include "core/pose.h"
+#include "core/common/laser_scan.h"
+#include "core/common/pose.h"
 
 namespace rbpf {
 namespace test {

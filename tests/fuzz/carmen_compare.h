@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/laser_scan.h"
+#include "core/common/laser_scan.h"
 #include "io/carmen_parser.h"
 
 namespace rbpf::fuzz {

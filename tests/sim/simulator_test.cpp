@@ -17,8 +17,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/laser_scan.h"
-#include "core/pose.h"
+#include "core/common/laser_scan.h"
+#include "core/common/pose.h"
 #include "io/carmen_parser.h"
 #include "io/relations.h"
 #include "io/trajectory_io.h"

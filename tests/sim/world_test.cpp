@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/pose.h"
+#include "core/common/pose.h"
 
 namespace rbpf {
 namespace {

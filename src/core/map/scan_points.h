@@ -1,0 +1,55 @@
+// ScanPoints: a LaserScan classified once per update and shared by all particles.
+//
+// Every reading is put in one of three classes:
+//   hit       min_range < r < max_range and r <= usable_range: an endpoint that
+//             is matched, weighted and recorded in the particle maps;
+//   no-return r >= max_range or +inf, or a reading beyond usable_range:
+//             nothing in the particle maps; in the output map (make_rays) a
+//             reading beyond usable_range clears free space up to it, and one
+//             at or beyond max_range (no return at all) only up to
+//             min(usable_range, no_return_free_range_m), or not at all for 0;
+//   invalid   NaN, -inf, r <= min_range: ignored.
+// Hits keep their endpoint and their free-check point (the endpoint moved back
+// towards the laser by sqrt(2) cells, GMapping's freeCellRatio) in the laser
+// frame, so scoring a pose is one rotation per beam and no trigonometry.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "core/common/laser_scan.h"
+#include "core/common/pose.h"
+#include "core/slam_config.h"
+
+namespace rbpf {
+
+class GridMap;
+
+struct BeamPoint {
+  double x, y;    // endpoint in the laser frame [m]
+  double fx, fy;  // free-check point in the laser frame [m]
+};
+
+struct Ray {
+  double angle_rad;  // in the laser frame
+  double range_m;    // the hit's range, else the free ray's (see above)
+  bool hit;          // ends on an obstacle
+};
+
+struct ScanPoints {
+  Pose2 laser_offset;
+  std::vector<BeamPoint> hits;  // every hit beam
+  std::vector<BeamPoint> matched;  // hits thinned by lskip: used by the matcher
+  size_t no_return = 0;
+  size_t invalid = 0;
+};
+
+ScanPoints make_scan_points(const LaserScan& scan, const SlamConfig& config);
+
+// Records every hit of `points`, seen from `robot_pose`, in `map`.
+void add_hits(const ScanPoints& points, const Pose2& robot_pose, GridMap* map);
+
+// The rays used to build the output map (hits and clipped no-returns).
+std::vector<Ray> make_rays(const LaserScan& scan, const SlamConfig& config);
+
+}  // namespace rbpf
