@@ -5,7 +5,7 @@
 # lcm.jar with a JDK for the lcm-spy classes.)
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev zlib1g-dev libgtest-dev libcli11-dev nlohmann-json3-dev
-          liblcm-dev liblcm-bin liblcm-java libjchart2d-java default-jdk-headless python3-venv "$@")
+          liblcm-dev liblcm-bin liblcm-java libjchart2d-java default-jdk-headless python3-venv ccache "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
