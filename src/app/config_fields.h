@@ -1,6 +1,7 @@
-// The table of SlamConfig's parameters by name: the one place that maps a
-// config-file key or a `--set key=value` to the member it sets, so a parameter
-// goes from the command line to the filter without being copied on the way.
+// SlamConfig's parameters read from and written to JSON, by the names of
+// core/config_table.h: a config-file key or a `--set key=value` sets the member
+// it names, so a parameter goes from the command line to its module without
+// being copied on the way.
 #pragma once
 
 #include <string>
@@ -30,7 +31,7 @@ void apply_config_assignment(const std::string& assignment, SlamConfig& config);
 // Every parameter with its current value.
 nlohmann::json config_to_json(const SlamConfig& config);
 
-// "name  default  description" lines, for --help-config.
+// "name = default    # description; range" lines, one per parameter.
 std::string describe_config_fields();
 
 }  // namespace rbpf

@@ -42,7 +42,7 @@ void SlamPipeline::finish() {
     const auto t0 = Clock::now();
     const MemoryAccount& memory = filter_.memory_account();  // the folds' maps are counted as the filter's
     const std::vector<Pose2> poses =
-        refine_path_once(path, config_, filter_.threads(), &round, memory.tiles(), memory.blocks());
+        refine_path_once(path, config_, config_, config_, filter_.threads(), &round, memory.tiles(), memory.blocks());
     const auto t1 = Clock::now();
     filter_.rebase(poses);
     refinement_.match_s += std::chrono::duration<double>(t1 - t0).count();

@@ -4,6 +4,7 @@
 // map, the trajectory up to the scan before and summary.json, then throws
 // naming where the run stopped.
 #include "app/mapping_session.h"
+#include "core/slam_config.h"
 
 #include <gtest/gtest.h>
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "../io/io_test_util.h"
+#include "core/slam_config.h"
 #include "mapping_pipeline.h"
 
 namespace rbpf {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "../io/io_test_util.h"
+#include "core/slam_config.h"
 #include "mapping_pipeline.h"
 #include "sim/simulator.h"
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "../io/io_test_util.h"
+#include "core/slam_config.h"
 #include "mapping_pipeline.h"
 #include "sim/simulator.h"
 

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "app/board_profile.h"
+#include "core/slam_config.h"
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

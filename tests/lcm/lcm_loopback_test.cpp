@@ -19,6 +19,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "bot_core/planar_lidar_t.hpp"
+#include "core/slam_config.h"
 #include "bot_core/pose_t.hpp"
 #include "io/carmen_reader.h"
 #include "lcm/input_decoder.h"

@@ -47,7 +47,7 @@ Eigen::Matrix3d information(double sigma_m, double sigma_rad) {
 // Endpoints of `node`'s scan, seen from `frame` (the world when it is the identity).
 template <typename Out>
 void add_endpoints(const TrajectoryNode& node, const Pose2& frame, const SlamConfig& config, Out& out) {
-  const ScanPoints points = make_scan_points(*node.scan, config);
+  const ScanPoints points = make_scan_points(*node.scan, config, config);
   const Pose2 laser = between(frame, compose(node.pose, points.laser_offset));
   const double c = std::cos(laser.theta), s = std::sin(laser.theta);
   for (const BeamPoint& b : points.hits)
@@ -71,7 +71,7 @@ std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, do
 
 }  // namespace
 
-LoopCloser::LoopCloser(const SlamConfig& config) : config_(config), matcher_(scan_matcher_params(config)) {}
+LoopCloser::LoopCloser(const SlamConfig& config) : config_(config), matcher_(config) {}
 
 Pose2 LoopCloser::refine(const std::vector<Eigen::Vector2d>& reference, const std::vector<Eigen::Vector2d>& query,
                          const Pose2& found) const {

@@ -29,19 +29,20 @@ RefinementRound moves(const std::vector<const TrajectoryNode*>& path, const std:
 
 }  // namespace
 
-std::vector<Pose2> refine_path_once(const std::vector<const TrajectoryNode*>& path, const SlamConfig& config,
+std::vector<Pose2> refine_path_once(const std::vector<const TrajectoryNode*>& path, const SensorOptions& sensor,
+                                    const MapOptions& map, const ScanMatcherOptions& matcher_options,
                                     int num_threads, RefinementRound* round, MemoryCounter* tiles,
                                     MemoryCounter* blocks) {
-  const ScanMatcher matcher(scan_matcher_params(config));
+  const ScanMatcher matcher(matcher_options);
   std::vector<Pose2> poses(path.size());
   for (size_t fold = 0; fold < kFolds; ++fold) {
-    GridMap others(config.delta_m, tiles, blocks);
+    GridMap others(map.delta_m, tiles, blocks);
     for (size_t u = 0; u < path.size(); ++u)
-      if (u % kFolds != fold) add_hits(make_scan_points(*path[u]->scan, config), path[u]->pose, &others);
+      if (u % kFolds != fold) add_hits(make_scan_points(*path[u]->scan, sensor, map), path[u]->pose, &others);
     const int in_fold = static_cast<int>((path.size() + kFolds - 1 - fold) / kFolds);
     parallel_for(in_fold, num_threads, in_fold > 1, Schedule::kDynamic, [&](int i) {
       const size_t u = fold + kFolds * static_cast<size_t>(i);
-      poses[u] = matcher.match(others, path[u]->pose, make_scan_points(*path[u]->scan, config)).pose;
+      poses[u] = matcher.match(others, path[u]->pose, make_scan_points(*path[u]->scan, sensor, map)).pose;
     });
   }
   if (round != nullptr && !path.empty()) *round = moves(path, poses);

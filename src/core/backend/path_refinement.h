@@ -30,10 +30,19 @@
 
 #include "core/common/memory_counter.h"
 #include "core/common/pose.h"
-#include "core/slam_config.h"
+#include "core/map/map_options.h"
+#include "core/map/scan_points.h"
+#include "core/matching/scan_matcher_options.h"
 #include "core/trajectory/trajectory_tree.h"
 
 namespace rbpf {
+
+// The only copy of the refinement's default.
+struct PathRefinementOptions {
+  // Rounds at the end of the run, the map rebuilt after each (0: off); each
+  // round gains less than the one before.
+  int refine_rounds = 10;
+};
 
 struct RefinementRound {
   double mean_move_m = 0.0;    // mean translation of the nodes' poses
@@ -48,12 +57,12 @@ struct RefinementStats {
 };
 
 // The pose of every node of `path` (a lineage, root first) after one climb of
-// its scan on the map of the other fold's scans. `config` must be valid; its
-// scan-point settings make the scans' points as the filter made them. The
+// its scan on the map of the other fold's scans. The options must be valid and
+// those the filter ran with: its scans' points are made again as it made them. The
 // folds' map tiles and blocks are counted in `tiles` and `blocks` when given.
 // `round` gets the moves.
-std::vector<Pose2> refine_path_once(const std::vector<const TrajectoryNode*>& path, const SlamConfig& config,
-                                    int num_threads, RefinementRound* round, MemoryCounter* tiles = nullptr,
+std::vector<Pose2> refine_path_once(const std::vector<const TrajectoryNode*>& path, const SensorOptions& sensor,
+                                    const MapOptions& map, const ScanMatcherOptions& matcher, int num_threads, RefinementRound* round, MemoryCounter* tiles = nullptr,
                                     MemoryCounter* blocks = nullptr);
 
 }  // namespace rbpf

@@ -1,5 +1,5 @@
-// MotionNoise: the odometry motion model's noise parameters (core/filter/motion_model.h),
-// the only copy of their defaults; SlamConfig takes its own from here.
+// MotionNoise: the odometry motion model's noise coefficients (core/filter/motion_model.h),
+// GMapping's srr, srt, str, stt; the only copy of their defaults.
 #pragma once
 
 namespace rbpf {

@@ -51,14 +51,13 @@ constexpr uint64_t kProposalStream = 1ull << 40;  // + particle index
 
 }  // namespace
 
-ParticleFilter::ParticleFilter(const SlamConfig& config)
+ParticleFilter::ParticleFilter(const ParticleFilterOptions& config)
     : config_(config),
       threads_(resolve_threads(config.threads)),
-      motion_(MotionNoise{config.srr, config.srt, config.str, config.stt}),
-      matcher_(scan_matcher_params(config)),
-      guard_(config),
-      proposal_params_{config.llsamplerange, config.llsamplestep, config.lasamplerange,
-                       config.lasamplestep},
+      motion_(config),
+      matcher_(config),
+      guard_(config, config, config),
+      proposal_(config),
       budget_(config.memory_budget_bytes, config.particles),
       target_particles_(config.particles) {}
 
@@ -112,7 +111,7 @@ bool ParticleFilter::process_scan(const LaserScan& input) {
 
   if (!initialised_) {
     const auto shared = keep();
-    const ScanPoints points = make_scan_points(*shared, config_);
+    const ScanPoints points = make_scan_points(*shared, config_, config_);
     stats_.beams_hit += points.hits.size();
     initialise(shared, points);
     scans_.push_back({input.timestamp_s, odometry, update_});
@@ -135,7 +134,7 @@ bool ParticleFilter::process_scan(const LaserScan& input) {
   update_odometry_ = odometry;
   ++update_;
   const auto shared = keep();
-  const ScanPoints points = make_scan_points(*shared, config_);
+  const ScanPoints points = make_scan_points(*shared, config_, config_);
   stats_.beams_hit += points.hits.size();
   const double since_s = input.timestamp_s - last_update_time_s_;
   match_and_weigh(points, since_s > 0.0 ? angular_since_update_rad_ / since_s : 0.0);
@@ -252,7 +251,7 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points, double turn_rate_
     // a bias that the weight gain 1 / (ogain N) shrinks to < 0.04 at the defaults.
     if (config_.improved_proposal && o.matched) {
       const Proposal q = gaussian_proposal(matcher_, p.map, o.pose, motion_prior(p), points,
-                                           proposal_params_);
+                                           proposal_);
       RandomStream rng(config_.seed, kProposalStream + static_cast<uint64_t>(i), stats_.scans);
       o.pose = draw_from(q, rng);
       o.log_likelihood = q.log_eta;
@@ -360,7 +359,7 @@ void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
   for (size_t u = 0; u + 1 < path.size(); ++u)
     past = allocate_counted<TrajectoryNode>(memory_.nodes(), path_poses[u], path[u]->update, path[u]->scan,
                                             past);
-  for (size_t u = 0; u < path.size(); ++u) add_hits(make_scan_points(*path[u]->scan, config_), path_poses[u], &map);
+  for (size_t u = 0; u < path.size(); ++u) add_hits(make_scan_points(*path[u]->scan, config_, config_), path_poses[u], &map);
   const Pose2 correction = compose(path_poses.back(), inverse(path.back()->pose));
   std::vector<std::shared_ptr<const TrajectoryNode>> nodes(particles_.size());
   for (size_t i = 0; i < particles_.size(); ++i) {
@@ -412,7 +411,7 @@ std::vector<TimedPose> ParticleFilter::trajectory_of(size_t particle) const {
 }
 
 MapImage ParticleFilter::best_map() const {
-  return render_map(best_path(), config_);
+  return render_map(best_path(), config_, config_);
 }
 
 void ParticleFilter::account_memory() {

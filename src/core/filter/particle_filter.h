@@ -30,7 +30,7 @@
 #include "core/filter/particle_budget.h"
 #include "core/filter/proposal.h"
 #include "core/matching/scan_matcher.h"
-#include "core/slam_config.h"
+#include "core/filter/particle_filter_options.h"
 #include "core/trajectory/trajectory_interpolation.h"
 #include "core/matching/tracking_guard.h"
 #include "core/trajectory/trajectory_tree.h"
@@ -94,7 +94,7 @@ struct FilterStats {
 class ParticleFilter {
  public:
   // `config` must be valid (SlamConfig::validate() returned no error).
-  explicit ParticleFilter(const SlamConfig& config);
+  explicit ParticleFilter(const ParticleFilterOptions& config);
 
   // Feeds one scan; returns true when it caused a filter update. A scan that
   // scan_input_problem() rejects (a non-finite time, pose or angle, or one
@@ -175,7 +175,7 @@ class ParticleFilter {
   void integrate(const ScanPoints& points);
   void account_memory();
 
-  SlamConfig config_;
+  ParticleFilterOptions config_;
   int threads_;
   // Declared before everything it counts, so it is destroyed last.
   MemoryAccount memory_;
@@ -183,7 +183,7 @@ class ParticleFilter {
   MotionModel motion_;
   ScanMatcher matcher_;
   TrackingGuard guard_;
-  ProposalParams proposal_params_;
+  ProposalOptions proposal_;
   ParticleBudget budget_;
   int target_particles_;
   std::vector<Particle> particles_;

@@ -23,9 +23,9 @@ double log_prior(const MotionPrior& prior, const Pose2& x) {
 
 Proposal gaussian_proposal(const ScanMatcher& matcher, const GridMap& map, const Pose2& mode,
                            const MotionPrior& prior, const ScanPoints& scan,
-                           const ProposalParams& p) {
-  const int nl = half_count(p.linear_range_m, p.linear_step_m);
-  const int na = half_count(p.angular_range_rad, p.angular_step_rad);
+                           const ProposalOptions& p) {
+  const int nl = half_count(p.llsamplerange, p.llsamplestep);
+  const int na = half_count(p.lasamplerange, p.lasamplestep);
   struct Sample {
     Eigen::Vector3d offset;  // from the mode: x, y, θ
     double log_tau;
@@ -36,7 +36,7 @@ Proposal gaussian_proposal(const ScanMatcher& matcher, const GridMap& map, const
   for (int ix = -nl; ix <= nl; ++ix)
     for (int iy = -nl; iy <= nl; ++iy)
       for (int it = -na; it <= na; ++it) {
-        const Eigen::Vector3d o(ix * p.linear_step_m, iy * p.linear_step_m, it * p.angular_step_rad);
+        const Eigen::Vector3d o(ix * p.llsamplestep, iy * p.llsamplestep, it * p.lasamplestep);
         const Pose2 x{mode.x + o.x(), mode.y + o.y(), normalize_angle(mode.theta + o.z())};
         const double lt = matcher.score_and_likelihood(map, x, scan).log_likelihood + log_prior(prior, x);
         samples.push_back({o, lt});

@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 
 #include "core/map/grid_map.h"
-#include "core/filter/proposal_params.h"
+#include "core/filter/proposal_options.h"
 #include "core/common/pose.h"
 #include "core/common/random_stream.h"
 #include "core/matching/scan_matcher.h"
@@ -37,7 +37,7 @@ struct Proposal {
 
 Proposal gaussian_proposal(const ScanMatcher& matcher, const GridMap& map, const Pose2& mode,
                            const MotionPrior& prior, const ScanPoints& scan,
-                           const ProposalParams& params);
+                           const ProposalOptions& params);
 
 // A draw from N(mean, covariance).
 Pose2 draw_from(const Proposal& proposal, RandomStream& rng);

@@ -90,7 +90,8 @@ struct WorldRay {
 
 }  // namespace
 
-MapImage render_map(const std::vector<const TrajectoryNode*>& path, const SlamConfig& config) {
+MapImage render_map(const std::vector<const TrajectoryNode*>& path, const SensorOptions& sensor,
+                    const MapOptions& map_options) {
   std::vector<WorldRay> rays;
   double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
   bool any = false;
@@ -113,22 +114,22 @@ MapImage render_map(const std::vector<const TrajectoryNode*>& path, const SlamCo
     if (!node->scan) continue;
     const Pose2 lp = compose(node->pose, node->scan->laser_offset);
     extend(lp.x, lp.y);
-    for (const Ray& r : make_rays(*node->scan, config)) {
+    for (const Ray& r : make_rays(*node->scan, sensor)) {
       const double a = lp.theta + r.angle_rad;
       const double x1 = lp.x + r.range_m * std::cos(a), y1 = lp.y + r.range_m * std::sin(a);
       rays.push_back({lp.x, lp.y, x1, y1, r.hit});
       if (r.hit) extend(x1, y1);  // free space beyond the last obstacle is not mapped
     }
   }
-  if (!any) return OccupancyGrid(config.delta_m, 0, 0, 0, 0).to_image(config.occupied_threshold);
-  const double d = config.delta_m;
+  if (!any) return OccupancyGrid(map_options.delta_m, 0, 0, 0, 0).to_image(map_options.occupied_threshold);
+  const double d = map_options.delta_m;
   const int ix0 = static_cast<int>(std::floor(xmin / d + 0.5)) - 1;
   const int iy0 = static_cast<int>(std::floor(ymin / d + 0.5)) - 1;
   const int ix1 = static_cast<int>(std::floor(xmax / d + 0.5)) + 1;
   const int iy1 = static_cast<int>(std::floor(ymax / d + 0.5)) + 1;
   OccupancyGrid grid(d, ix0, iy0, ix1 - ix0 + 1, iy1 - iy0 + 1);
   for (const WorldRay& r : rays) grid.add_ray(r.x0, r.y0, r.x1, r.y1, r.hit);
-  return grid.to_image(config.occupied_threshold);
+  return grid.to_image(map_options.occupied_threshold);
 }
 
 }  // namespace rbpf

@@ -10,7 +10,8 @@
 #include <vector>
 
 #include "core/map/map_image.h"
-#include "core/slam_config.h"
+#include "core/map/map_options.h"
+#include "core/map/scan_points.h"
 #include "core/trajectory/trajectory_tree.h"
 
 namespace rbpf {
@@ -51,6 +52,7 @@ class OccupancyGrid {
 
 // The map of a path: every node's scan ray-cast from its pose, on a grid just
 // large enough to hold the poses and every hit (plus a one-cell border).
-MapImage render_map(const std::vector<const TrajectoryNode*>& path, const SlamConfig& config);
+MapImage render_map(const std::vector<const TrajectoryNode*>& path, const SensorOptions& sensor,
+                    const MapOptions& map);
 
 }  // namespace rbpf

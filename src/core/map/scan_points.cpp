@@ -10,22 +10,22 @@ namespace {
 
 enum class BeamClass { Hit, NoReturn, Invalid };
 
-BeamClass classify(float r, double usable_m, const SlamConfig& c) {
+BeamClass classify(float r, double usable_m, const SensorOptions& c) {
   if (std::isnan(r) || r <= c.min_range_m) return BeamClass::Invalid;  // also -inf
   if (r >= c.max_range_m || r > usable_m) return BeamClass::NoReturn;  // also +inf
   return BeamClass::Hit;
 }
 
-double usable_range(const SlamConfig& c) { return std::min(c.usable_range_m, c.max_range_m); }
+double usable_range(const SensorOptions& c) { return std::min(c.usable_range_m, c.max_range_m); }
 
 }  // namespace
 
-ScanPoints make_scan_points(const LaserScan& scan, const SlamConfig& config) {
+ScanPoints make_scan_points(const LaserScan& scan, const SensorOptions& config, const MapOptions& map) {
   ScanPoints out;
   out.laser_offset = scan.laser_offset;
   out.hits.reserve(scan.ranges_m.size());
   const double usable_m = usable_range(config);
-  const double free_back_m = config.delta_m * std::sqrt(2.0);
+  const double free_back_m = map.delta_m * std::sqrt(2.0);
   for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const float r = scan.ranges_m[i];
     switch (classify(r, usable_m, config)) {
@@ -44,7 +44,7 @@ ScanPoints make_scan_points(const LaserScan& scan, const SlamConfig& config) {
   return out;
 }
 
-std::vector<Ray> make_rays(const LaserScan& scan, const SlamConfig& config) {
+std::vector<Ray> make_rays(const LaserScan& scan, const SensorOptions& config) {
   std::vector<Ray> rays;
   rays.reserve(scan.ranges_m.size());
   const double usable_m = usable_range(config);

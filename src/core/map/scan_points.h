@@ -19,11 +19,26 @@
 
 #include "core/common/laser_scan.h"
 #include "core/common/pose.h"
-#include "core/slam_config.h"
+#include "core/map/map_options.h"
 
 namespace rbpf {
 
 class GridMap;
+
+// How the laser's readings are classified (above), the only copy of the
+// defaults. The benchmark logs' no-return values are 50-82 m, hence the max range.
+struct SensorOptions {
+  double max_range_m = 50.0;     // readings >= this are "no return"
+  double usable_range_m = 80.0;  // readings beyond are not matched (maxUrange); clipped to max range
+  double min_range_m = 0.0;      // readings <= this are invalid
+  // A no-return clears free space in the output map up to this range only
+  // (0: never; the particle maps never see it): cleared to the max range,
+  // no-returns through doors and windows spray free cells outside the
+  // building (docs/MAPS.md). A reading beyond usable_range_m but below the max
+  // range is a real return and clears up to usable_range_m.
+  double no_return_free_range_m = 5.0;
+  int lskip = 0;  // match every (lskip+1)-th hit
+};
 
 struct BeamPoint {
   double x, y;    // endpoint in the laser frame [m]
@@ -44,12 +59,12 @@ struct ScanPoints {
   size_t invalid = 0;
 };
 
-ScanPoints make_scan_points(const LaserScan& scan, const SlamConfig& config);
+ScanPoints make_scan_points(const LaserScan& scan, const SensorOptions& sensor, const MapOptions& map);
 
 // Records every hit of `points`, seen from `robot_pose`, in `map`.
 void add_hits(const ScanPoints& points, const Pose2& robot_pose, GridMap* map);
 
 // The rays used to build the output map (hits and clipped no-returns).
-std::vector<Ray> make_rays(const LaserScan& scan, const SlamConfig& config);
+std::vector<Ray> make_rays(const LaserScan& scan, const SensorOptions& sensor);
 
 }  // namespace rbpf

@@ -51,7 +51,7 @@ struct BeamFrame {
 
 struct BeamWindow {
   int kernel_size = 1;           // k: the window is (2k+1)² cells
-  bool free_cell_check = false;  // see ScanMatcherParams
+  bool free_cell_check = false;  // see ScanMatcherOptions
 };
 
 extern const char* const kBeamScoreIsa;

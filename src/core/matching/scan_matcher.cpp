@@ -12,17 +12,6 @@
 
 namespace rbpf {
 
-ScanMatcherParams scan_matcher_params(const SlamConfig& c) {
-  ScanMatcherParams p;
-  p.sigma = c.sigma;
-  p.lsigma = c.lsigma;
-  p.kernel_size = c.kernel_size;
-  p.lstep_m = c.lstep_m;
-  p.astep_rad = c.astep_rad;
-  p.iterations = c.iterations;
-  p.free_cell_check = c.free_cell_check;
-  return p;
-}
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -57,7 +46,7 @@ BeamFrame laser_frame(const Pose2& robot_pose, const Pose2& laser_offset) {
 // in scan order. (docs/BOARDS.md: how many beams this leaves unscored.)
 class ClimbScorer {
  public:
-  ClimbScorer(const GridMap& map, const ScanPoints& scan, const ScanMatcherParams& p)
+  ClimbScorer(const GridMap& map, const ScanPoints& scan, const ScanMatcherOptions& p)
       : map_(map),
         scan_(scan),
         window_{p.kernel_size, p.free_cell_check},

@@ -36,14 +36,9 @@
 #include "core/map/grid_map.h"
 #include "core/common/pose.h"
 #include "core/map/scan_points.h"
-#include "core/matching/scan_matcher_params.h"
-#include "core/slam_config.h"
+#include "core/matching/scan_matcher_options.h"
 
 namespace rbpf {
-
-
-// The matcher's fields of a SlamConfig.
-ScanMatcherParams scan_matcher_params(const SlamConfig& config);
 
 struct ScoreAndLikelihood {
   double score = 0.0;
@@ -59,7 +54,7 @@ struct MatchResult {
 
 class ScanMatcher {
  public:
-  explicit ScanMatcher(const ScanMatcherParams& params) : p_(params) {}
+  explicit ScanMatcher(const ScanMatcherOptions& params) : p_(params) {}
 
   // score(x) for the robot pose x.
   double score(const GridMap& map, const Pose2& robot_pose, const ScanPoints& scan) const;
@@ -81,7 +76,7 @@ class ScanMatcher {
   ScoreAndLikelihood evaluate(const GridMap& map, const Pose2& robot_pose,
                               const ScanPoints& scan) const;
 
-  ScanMatcherParams p_;
+  ScanMatcherOptions p_;
 };
 
 }  // namespace rbpf

@@ -35,15 +35,16 @@ std::vector<Eigen::Vector2d> endpoints_near(const GridMap& map, double cx, doubl
 
 }  // namespace
 
-TrackingGuard::TrackingGuard(const SlamConfig& c)
+TrackingGuard::TrackingGuard(const TrackingGuardOptions& c, const SensorOptions& sensor,
+                             const MapOptions& map)
     : enabled_(c.tracking_guard),
       score_ratio_(c.guard_score_ratio),
       turn_rate_rad_s_(c.guard_turn_rate_rad_s),
       linear_m_(c.guard_linear_m),
       angular_rad_(c.guard_angular_rad),
-      range_m_(std::min(c.guard_max_range_m, c.usable_range_m)),
+      range_m_(std::min(c.guard_max_range_m, sensor.usable_range_m)),
       min_gain_(c.guard_min_gain),
-      resolution_m_(c.delta_m) {}
+      resolution_m_(map.delta_m) {}
 
 double TrackingGuard::score_fraction(double score, const ScanPoints& scan) {
   return scan.matched.empty() ? 0.0 : score / static_cast<double>(scan.matched.size());

@@ -32,13 +32,33 @@
 #include "core/common/pose.h"
 #include "core/matching/scan_matcher.h"
 #include "core/map/scan_points.h"
-#include "core/slam_config.h"
 
 namespace rbpf {
 
+// The guard's parameters, the only copy of their defaults. It searches when
+// the best climb scores below guard_score_ratio x the typical score per beam,
+// or the odometry turned at guard_turn_rate_rad_s or faster (0: never for that
+// alone: it moved tail particles on good scans); the filter is lost when the
+// best search beats the best climb by guard_min_gain, and then a particle
+// takes its search's pose if it beats its own climb by as much. A lost
+// filter's search beats its climbs several times over, a poor scan's by a few
+// percent (docs/design/guard.md).
+struct TrackingGuardOptions {
+  bool tracking_guard = true;
+  double guard_score_ratio = 0.5;
+  double guard_turn_rate_rad_s = 0.0;
+  // The window: +- this in x and y around the odometry prediction, +- this in
+  // theta. Odometry that under-reports a turn does not trigger the angular
+  // update, so a whole slip can land in one update.
+  double guard_linear_m = 0.5;
+  double guard_angular_rad = 1.0;   // 57 deg
+  double guard_max_range_m = 15.0;  // scan points beyond are not searched
+  double guard_min_gain = 0.5;
+};
+
 class TrackingGuard {
  public:
-  explicit TrackingGuard(const SlamConfig& config);
+  TrackingGuard(const TrackingGuardOptions& options, const SensorOptions& sensor, const MapOptions& map);
 
   bool enabled() const { return enabled_; }
 

@@ -44,7 +44,7 @@ TEST(PathRefinementTest, PullsADisplacedNodeBackAndLeavesTheOthers) {
   const Pose2 offset{0.03, -0.02, 0.015};  // 3.6 cm and 0.9 degrees
   const RoomPath room(3, offset);
   RefinementRound round;
-  const std::vector<Pose2> poses = refine_path_once(room.path(), room.config, 1, &round);
+  const std::vector<Pose2> poses = refine_path_once(room.path(), room.config, room.config, room.config, 1, &round);
   ASSERT_EQ(room.scans.size(), poses.size());
   for (size_t u = 0; u < poses.size(); ++u) {
     const Pose2& truth = room.scans[u].odometry;
@@ -63,8 +63,8 @@ TEST(PathRefinementTest, PullsADisplacedNodeBackAndLeavesTheOthers) {
 
 TEST(PathRefinementTest, GivesTheSamePosesForAnyThreadCount) {
   const RoomPath room(5, {-0.04, 0.03, -0.02});
-  const std::vector<Pose2> one = refine_path_once(room.path(), room.config, 1, nullptr);
-  const std::vector<Pose2> three = refine_path_once(room.path(), room.config, 3, nullptr);
+  const std::vector<Pose2> one = refine_path_once(room.path(), room.config, room.config, room.config, 1, nullptr);
+  const std::vector<Pose2> three = refine_path_once(room.path(), room.config, room.config, room.config, 3, nullptr);
   ASSERT_EQ(one.size(), three.size());
   for (size_t u = 0; u < one.size(); ++u) {
     EXPECT_EQ(one[u].x, three[u].x) << "node " << u;
@@ -77,7 +77,7 @@ TEST(PathRefinementTest, AnEmptyPathHasNoPosesAndNoRound) {
   const RoomPath room;
   RefinementRound round;
   round.mean_move_m = 1.0;
-  EXPECT_TRUE(refine_path_once({}, room.config, 2, &round).empty());
+  EXPECT_TRUE(refine_path_once({}, room.config, room.config, room.config, 2, &round).empty());
   EXPECT_EQ(1.0, round.mean_move_m);  // untouched
 }
 
@@ -90,7 +90,7 @@ TEST(PathRefinementTest, AnEmptyPathHasNoPosesAndNoRound) {
 TEST(PathRefinementTest, EveryNodeOfAPathOfAnySizeGetsItsPose) {
   for (int size : {1, 2, 3, 7}) {
     const RoomPath room(-1, {}, size);
-    const std::vector<Pose2> poses = refine_path_once(room.path(), room.config, 2, nullptr);
+    const std::vector<Pose2> poses = refine_path_once(room.path(), room.config, room.config, room.config, 2, nullptr);
     ASSERT_EQ(static_cast<size_t>(size), poses.size());
     for (size_t u = 0; u < poses.size(); ++u) {
       const Pose2& truth = room.scans[u].odometry;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/filter/particle_filter.h"
+#include "core/slam_config.h"
 #include "room_world.h"
 
 namespace rbpf {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/filter/particle_filter.h"
+#include "core/slam_config.h"
 #include "failing_new.h"
 #include "room_world.h"
 

@@ -175,7 +175,7 @@ TEST(OccupancyGridTest, RenderMapOfATwoNodePath) {
   const auto n0 = std::make_shared<const TrajectoryNode>(Pose2{0, 0, 0}, 0, scan0, nullptr);
   const auto n1 = std::make_shared<const TrajectoryNode>(Pose2{0.05, 0, kPi / 2}, 1, scan1, n0);
 
-  const MapImage img = render_map(lineage(n1.get()), config);
+  const MapImage img = render_map(lineage(n1.get()), config, config);
   // Extent: laser positions and hits span cells x 0..10, y 0..6; plus a
   // one-cell border: x -1..11 (13 columns), y -1..7 (9 rows).
   ASSERT_EQ(13, img.width);
@@ -197,13 +197,13 @@ TEST(OccupancyGridTest, RenderMapOfATwoNodePath) {
 
 TEST(OccupancyGridTest, RenderMapOfNothing) {
   const SlamConfig config;
-  const MapImage empty = render_map({}, config);
+  const MapImage empty = render_map({}, config, config);
   EXPECT_EQ(0, empty.width);
   EXPECT_EQ(0, empty.height);
   EXPECT_TRUE(empty.cells.empty());
   // A node without a scan contributes nothing either.
   const TrajectoryNode bare(Pose2{1, 1, 0}, 0, nullptr, nullptr);
-  EXPECT_TRUE(render_map({&bare}, config).cells.empty());
+  EXPECT_TRUE(render_map({&bare}, config, config).cells.empty());
 }
 
 }  // namespace

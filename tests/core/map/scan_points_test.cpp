@@ -52,7 +52,7 @@ TEST(ScanPointsTest, Classification) {
       5.0f,    // hit: r == usable is still usable
       4.99f,   // hit
   });
-  const ScanPoints p = make_scan_points(s, c);
+  const ScanPoints p = make_scan_points(s, c, c);
   EXPECT_EQ(4u, p.invalid);
   EXPECT_EQ(4u, p.no_return);
   ASSERT_EQ(3u, p.hits.size());
@@ -67,7 +67,7 @@ TEST(ScanPointsTest, MinRangeAndUsableAboveMax) {
   // min 0.5: 0.5 itself is invalid (r <= min), 0.51 is a hit. usable 80 > max
   // 10: the max range decides, so 9.99 is a hit and 10 a no-return.
   const SlamConfig c = sensor_config(10.0, 80.0, 0.5);
-  const ScanPoints p = make_scan_points(scan_of({0.3f, 0.5f, 0.51f, 9.99f, 10.0f}), c);
+  const ScanPoints p = make_scan_points(scan_of({0.3f, 0.5f, 0.51f, 9.99f, 10.0f}), c, c);
   EXPECT_EQ(2u, p.invalid);
   EXPECT_EQ(1u, p.no_return);
   ASSERT_EQ(2u, p.hits.size());
@@ -80,7 +80,7 @@ TEST(ScanPointsTest, EndpointsAndFreePointsInTheLaserFrame) {
   SlamConfig c = sensor_config(50.0, 50.0);
   LaserScan s = scan_of({1.0f, 2.0f, 3.0f, 4.0f}, 0.0, kPi / 2);
   s.laser_offset = {0.3, -0.1, 0.2};
-  const ScanPoints p = make_scan_points(s, c);
+  const ScanPoints p = make_scan_points(s, c, c);
   ASSERT_EQ(4u, p.hits.size());
   const double back = 0.05 * std::sqrt(2.0);  // the free point is sqrt(2) cells closer
   // Beam at +90 degrees with r = 2 ends at (0, 2), free point at (0, 2 - back).
@@ -103,7 +103,8 @@ TEST(ScanPointsTest, EndpointsAndFreePointsInTheLaserFrame) {
 
 TEST(ScanPointsTest, FreePointOfAVeryShortBeamIsTheLaser) {
   // r = 0.05 < sqrt(2) * delta = 0.0707: the free point is clamped to the origin.
-  const ScanPoints p = make_scan_points(scan_of({0.05f}), sensor_config(10.0, 10.0));
+  const SlamConfig c = sensor_config(10.0, 10.0);
+  const ScanPoints p = make_scan_points(scan_of({0.05f}), c, c);
   ASSERT_EQ(1u, p.hits.size());
   EXPECT_EQ(0.0, p.hits[0].fx);
   EXPECT_EQ(0.0, p.hits[0].fy);
@@ -122,7 +123,7 @@ TEST(ScanPointsTest, LskipThinsTheMatchedBeams) {
            {9, {1}},
            {50, {1}}}) {
     c.lskip = lskip;
-    const ScanPoints p = make_scan_points(s, c);
+    const ScanPoints p = make_scan_points(s, c, c);
     EXPECT_EQ(10u, p.hits.size()) << "lskip " << lskip;  // all hits are still kept
     std::vector<double> xs;
     for (const BeamPoint& b : p.matched) xs.push_back(b.x);
@@ -134,7 +135,7 @@ TEST(ScanPointsTest, LskipCountsHitsNotRawBeams) {
   // NaNs in between are dropped first; every 2nd of the hits {1, 2, 3} is {1, 3}.
   SlamConfig c = sensor_config(50.0, 50.0);
   c.lskip = 1;
-  const ScanPoints p = make_scan_points(scan_of({1.0f, kNaN, 2.0f, kNaN, 3.0f}, 0.0, 0.0), c);
+  const ScanPoints p = make_scan_points(scan_of({1.0f, kNaN, 2.0f, kNaN, 3.0f}, 0.0, 0.0), c, c);
   ASSERT_EQ(2u, p.matched.size());
   EXPECT_EQ(1.0, p.matched[0].x);
   EXPECT_EQ(3.0, p.matched[1].x);
@@ -185,8 +186,8 @@ TEST(ScanPointsTest, NoReturnsClearFreeSpaceOnlyUpToTheirOwnRange) {
   EXPECT_FALSE(none[0].hit);
   EXPECT_TRUE(none[1].hit);
   // The particle maps are not concerned: the same hits either way.
-  EXPECT_EQ(1u, make_scan_points(s, c).hits.size());
-  EXPECT_EQ(3u, make_scan_points(s, c).no_return);
+  EXPECT_EQ(1u, make_scan_points(s, c, c).hits.size());
+  EXPECT_EQ(3u, make_scan_points(s, c, c).no_return);
 }
 
 }  // namespace

@@ -202,7 +202,7 @@ TEST(BeamScoreTest, RoomScanAroundTheTruePose) {
   config.usable_range_m = 20.0;
   config.delta_m = kDelta;
   const Pose2 truth{-1.2, 0.7, 0.3};
-  const ScanPoints scan = make_scan_points(test::room_scan(truth, 0.0), config);
+  const ScanPoints scan = make_scan_points(test::room_scan(truth, 0.0), config, config);
   GridMap map(kDelta);
   const BeamFrame tf = frame_of(truth);
   for (const BeamPoint& b : scan.hits)

@@ -50,7 +50,7 @@ TEST(ScanMatcherTest, BeamOnACellMeanScoresOne) {
   GridMap map(kDelta);
   map.add_endpoint(1.0, 0.0);  // cell (20, 0), mean at its centre
   map.add_endpoint(0.0, 1.5);  // cell (0, 30)
-  const ScanMatcher m(ScanMatcherParams{});
+  const ScanMatcher m(ScanMatcherOptions{});
   // From the origin, two beams ending exactly on the two means: d = 0 for both,
   // score = 2 exp(0) = 2, log-likelihood = 0.
   const ScoreAndLikelihood r =
@@ -64,7 +64,7 @@ TEST(ScanMatcherTest, BeamOnACellMeanScoresOne) {
 TEST(ScanMatcherTest, BeamScoreFallsWithTheDistanceToTheMean) {
   GridMap map(kDelta);
   map.add_endpoint(1.0, 0.0);
-  ScanMatcherParams params;
+  ScanMatcherOptions params;
   params.sigma = 0.05;
   params.lsigma = 0.075;
   const ScanMatcher m(params);
@@ -87,7 +87,7 @@ TEST(ScanMatcherTest, MeanInsideTheCellIsUsedNotTheCentre) {
   GridMap map(kDelta);
   map.add_endpoint(1.01, 0.0);
   map.add_endpoint(1.02, 0.0);
-  const ScanMatcher m(ScanMatcherParams{});
+  const ScanMatcher m(ScanMatcherOptions{});
   EXPECT_NEAR(1.0, m.score(map, {0, 0, 0}, points_of({{1.015, 0.0}})), 1e-9);
   EXPECT_NEAR(std::exp(-0.015 * 0.015 / 0.05), m.score(map, {0, 0, 0}, points_of({{1.0, 0.0}})),
               1e-7);
@@ -99,7 +99,7 @@ TEST(ScanMatcherTest, NearestOccupiedCellInTheKernelWins) {
   GridMap map(kDelta);
   map.add_endpoint(0.95, 0.0);
   map.add_endpoint(1.05, 0.0);
-  const ScanMatcher m(ScanMatcherParams{});
+  const ScanMatcher m(ScanMatcherOptions{});
   const ScoreAndLikelihood r = m.score_and_likelihood(map, {0, 0, 0}, points_of({{1.01, 0.0}}));
   EXPECT_NEAR(std::exp(-16e-4 / 0.05), r.score, 1e-7);
   EXPECT_NEAR(-16e-4 / 0.075, r.log_likelihood, 1e-7);
@@ -108,7 +108,7 @@ TEST(ScanMatcherTest, NearestOccupiedCellInTheKernelWins) {
 TEST(ScanMatcherTest, UnmatchedBeamHasTheNoMatchLikelihood) {
   GridMap map(kDelta);
   map.add_endpoint(1.0, 0.0);
-  ScanMatcherParams params;
+  ScanMatcherOptions params;
   params.lsigma = 0.075;
   const ScanMatcher m(params);
   // (3, 3) has no occupied cell in its 3x3 kernel: it adds nothing to the score
@@ -130,7 +130,7 @@ TEST(ScanMatcherTest, UnmatchedBeamHasTheNoMatchLikelihood) {
 TEST(ScanMatcherTest, KernelSize) {
   GridMap map(kDelta);
   map.add_endpoint(1.0, 0.0);  // cell (20, 0)
-  ScanMatcherParams p0, p1;
+  ScanMatcherOptions p0, p1;
   p0.kernel_size = 0;
   p1.kernel_size = 1;
   const ScanMatcher m0(p0), m1(p1);
@@ -148,7 +148,7 @@ TEST(ScanMatcherTest, KernelSize) {
   // Two cells away (1.10 -> cell 22): outside a kernel of 1, inside one of 2.
   const ScanPoints two_away = points_of({{1.10, 0.0}});
   EXPECT_EQ(0.0, m1.score(map, {0, 0, 0}, two_away));
-  ScanMatcherParams p2;
+  ScanMatcherOptions p2;
   p2.kernel_size = 2;
   EXPECT_NEAR(std::exp(-0.01 / 0.05), ScanMatcher(p2).score(map, {0, 0, 0}, two_away), 1e-7);
   // Kernel 0 still matches an endpoint inside the occupied cell itself.
@@ -164,7 +164,7 @@ TEST(ScanMatcherTest, FreeCellCheckRejectsACellWithAHitInFront) {
         s.ranges_m = {1.0f};
         return s;
       }(),
-      sensor_config());
+      sensor_config(), sensor_config());
   ASSERT_EQ(1u, beam.matched.size());
   ASSERT_NEAR(1.0 - 0.05 * std::sqrt(2.0), beam.matched[0].fx, 1e-12);
 
@@ -172,7 +172,7 @@ TEST(ScanMatcherTest, FreeCellCheckRejectsACellWithAHitInFront) {
   map.add_endpoint(1.0, 0.0);   // the wall, cell (20, 0)
   map.add_endpoint(0.95, 0.0);  // a hit directly in front of it, cell (19, 0)
 
-  ScanMatcherParams off, on, on_k0;
+  ScanMatcherOptions off, on, on_k0;
   on.free_cell_check = true;
   on_k0.free_cell_check = true;
   on_k0.kernel_size = 0;
@@ -195,7 +195,7 @@ TEST(ScanMatcherTest, FreeCellCheckRejectsACellWithAHitInFront) {
 TEST(ScanMatcherTest, RobotPoseAndLaserOffsetAreApplied) {
   GridMap map(kDelta);
   map.add_endpoint(1.0, 2.0);
-  const ScanMatcher m(ScanMatcherParams{});
+  const ScanMatcher m(ScanMatcherOptions{});
   // Robot at (1, 1) facing +y: a beam 1 m straight ahead ends on (1, 2).
   EXPECT_NEAR(1.0, m.score(map, {1.0, 1.0, kPi / 2}, points_of({{1.0, 0.0}})), 1e-12);
   // Laser mounted 0.4 m ahead of the robot: a 0.6 m beam ends there too.
@@ -244,7 +244,8 @@ ScanPoints scan_from(const Pose2& robot) {
   for (int i = 0; i < 270; ++i)
     s.ranges_m.push_back(static_cast<float>(cast(laser, laser.theta + s.start_angle_rad +
                                                             i * s.angle_increment_rad)));
-  return make_scan_points(s, sensor_config());
+  const SlamConfig config = sensor_config();
+  return make_scan_points(s, config, config);
 }
 
 const Pose2 kTruePose{0.3, 0.2, 0.1};
@@ -258,7 +259,7 @@ TEST(ScanMatcherTest, TwoWallScanSeesBothWalls) {
 TEST(ScanMatcherTest, ScoreIsMaximalNearTheTruePose) {
   const GridMap map = two_wall_map();
   const ScanPoints scan = scan_from(kTruePose);
-  const ScanMatcher m(ScanMatcherParams{});
+  const ScanMatcher m(ScanMatcherOptions{});
   const double at_truth = m.score(map, kTruePose, scan);
   // Every beam ends on a wall; its distance to the nearest cell mean is at most
   // half a cell along the wall, so each beam scores at least exp(-0.025²/0.05).
@@ -277,7 +278,7 @@ TEST(ScanMatcherTest, ScoreIsMaximalNearTheTruePose) {
 void expect_recovers(const Pose2& start) {
   const GridMap map = two_wall_map();
   const ScanPoints scan = scan_from(kTruePose);
-  const ScanMatcher m(ScanMatcherParams{});
+  const ScanMatcher m(ScanMatcherOptions{});
   const MatchResult r = m.match(map, start, scan);
   // Acceptance criterion: within 1 cm and 0.5 degree of the truth.
   EXPECT_NEAR(kTruePose.x, r.pose.x, 0.01);
@@ -288,7 +289,7 @@ void expect_recovers(const Pose2& start) {
   EXPECT_GT(r.score, m.score(map, start, scan));
   // One evaluation of the start, then per round six neighbours, or five after
   // a move (the way back is not scored again); at least iterations + 1 rounds.
-  EXPECT_GE(r.evaluations, 1 + 5 * (ScanMatcherParams{}.iterations + 1));
+  EXPECT_GE(r.evaluations, 1 + 5 * (ScanMatcherOptions{}.iterations + 1));
   EXPECT_LE(r.evaluations, 1 + 6 * 200);
 }
 
@@ -305,7 +306,7 @@ TEST(ScanMatcherTest, MatchRecoversThePoseFromOtherPerturbations) {
 TEST(ScanMatcherTest, MatchStaysAtTheTruePose) {
   const GridMap map = two_wall_map();
   const ScanPoints scan = scan_from(kTruePose);
-  const MatchResult r = ScanMatcher(ScanMatcherParams{}).match(map, kTruePose, scan);
+  const MatchResult r = ScanMatcher(ScanMatcherOptions{}).match(map, kTruePose, scan);
   EXPECT_NEAR(kTruePose.x, r.pose.x, 0.01);
   EXPECT_NEAR(kTruePose.y, r.pose.y, 0.01);
   EXPECT_NEAR(kTruePose.theta, r.pose.theta, 0.5 * kPi / 180);
@@ -323,7 +324,7 @@ TEST(ScanMatcherTest, FarFromTheOriginScoresAndMatchesAsAtTheOrigin) {
   for (int iy = -20; iy <= 30; ++iy) far_map.add_endpoint(kFar + 2.0, -kFar + iy * kDelta);
   for (int ix = -20; ix < 40; ++ix) far_map.add_endpoint(kFar + ix * kDelta, -kFar + 1.5);
   const ScanPoints scan = scan_from(kTruePose);
-  const ScanMatcher m(ScanMatcherParams{});
+  const ScanMatcher m(ScanMatcherOptions{});
   const auto far = [&](const Pose2& p) { return Pose2{kFar + p.x, -kFar + p.y, p.theta}; };
   const Pose2 poses[] = {kTruePose, {0.35, 0.16, 0.135}, {0.25, 0.23, 0.07}};
   for (const Pose2& p : poses) {
@@ -345,7 +346,7 @@ TEST(ScanMatcherTest, FarFromTheOriginScoresAndMatchesAsAtTheOrigin) {
 // The climb as scan_matcher.h states it, every neighbour scored in full with
 // score(): match() stops scoring a neighbour once it cannot win, and must end
 // where this ends, with the same score and the same number of poses scored.
-MatchResult reference_climb(const ScanMatcherParams& p, const GridMap& map, const Pose2& initial,
+MatchResult reference_climb(const ScanMatcherOptions& p, const GridMap& map, const Pose2& initial,
                             const ScanPoints& scan) {
   const ScanMatcher m(p);
   MatchResult r;
@@ -399,8 +400,8 @@ TEST(ScanMatcherTest, MatchEqualsTheClimbThatScoresEveryNeighbourInFull) {
   for (int ix = -20; ix < 40; ++ix) map.add_endpoint(ix * kDelta + jitter(), 1.5 + jitter());
   ScanPoints scan = scan_from(kTruePose);
   for (int i = 0; i < 40; ++i) scan.matched.push_back({-3.0, -3.0 + 0.1 * i, 0.0, 0.0});  // nothing there
-  for (const ScanMatcherParams& p : {ScanMatcherParams{}, [] {
-         ScanMatcherParams q;
+  for (const ScanMatcherOptions& p : {ScanMatcherOptions{}, [] {
+         ScanMatcherOptions q;
          q.kernel_size = 2;
          q.iterations = 3;
          return q;
@@ -428,7 +429,7 @@ TEST(ScanMatcherTest, MatchEqualsTheClimbThatScoresEveryNeighbourInFull) {
 TEST(ScanMatcherTest, MatchBestOfKeepsTheClimbWithTheHighestScore) {
   const GridMap map = two_wall_map();
   const ScanPoints scan = scan_from(kTruePose);
-  const ScanMatcher m(ScanMatcherParams{});
+  const ScanMatcher m(ScanMatcherOptions{});
   // 0.8 rad and 0.6 m off: most beams land metres from their wall, far outside
   // the 3 x 3 window, and the climber stops at a wrong optimum.
   const Pose2 far{kTruePose.x - 0.6, kTruePose.y - 0.2, kTruePose.theta + 0.8};
@@ -464,7 +465,7 @@ TEST(ScanMatcherTest, MatchOnAnEmptyMapKeepsTheStart) {
   // up after its refinements and returns the start with score 0.
   const GridMap empty(kDelta);
   const Pose2 start{1.0, -2.0, 0.5};
-  ScanMatcherParams p;
+  ScanMatcherOptions p;
   p.iterations = 3;
   const MatchResult r = ScanMatcher(p).match(empty, start, scan_from(kTruePose));
   EXPECT_EQ(start.x, r.pose.x);

@@ -50,11 +50,11 @@ struct Room {
 // and 2% of the score).
 TEST(TrackingGuardTest, FindsThePoseFromTheWindowsCornersWhereTheClimbIsLost) {
   const Room room;
-  const ScanMatcher matcher(scan_matcher_params(room.config));
+  const ScanMatcher matcher(room.config);
   SlamConfig small = room.config;
   small.guard_linear_m = 0.3;
   small.guard_angular_rad = 20.0 * kDeg;
-  const TrackingGuard guard(small);
+  const TrackingGuard guard(small, small, small);
   for (const Pose2 offset : {Pose2{0.3, 0.3, 15.0 * kDeg}, Pose2{-0.3, -0.3, -20.0 * kDeg}}) {
     const Pose2 prediction{room.truth.x + offset.x, room.truth.y + offset.y, room.truth.theta + offset.theta};
     const MatchResult climb = matcher.match(room.map, prediction, room.scan);
@@ -71,8 +71,8 @@ TEST(TrackingGuardTest, FindsThePoseFromTheWindowsCornersWhereTheClimbIsLost) {
 
 TEST(TrackingGuardTest, TheDefaultWindowReachesFiftyDegrees) {
   const Room room;
-  const ScanMatcher matcher(scan_matcher_params(room.config));
-  const TrackingGuard guard(room.config);  // ±0.5 m, ±1 rad
+  const ScanMatcher matcher(room.config);
+  const TrackingGuard guard(room.config, room.config, room.config);  // ±0.5 m, ±1 rad
   const Pose2 prediction{room.truth.x + 0.4, room.truth.y - 0.4, room.truth.theta + 50.0 * kDeg};
   const MatchResult climb = matcher.match(room.map, prediction, room.scan);
   const MatchResult found = guard.search(matcher, room.map, prediction, room.scan);
@@ -84,8 +84,8 @@ TEST(TrackingGuardTest, TheDefaultWindowReachesFiftyDegrees) {
 
 TEST(TrackingGuardTest, ARightClimbIsNotMoved) {
   const Room room;
-  const ScanMatcher matcher(scan_matcher_params(room.config));
-  const TrackingGuard guard(room.config);
+  const ScanMatcher matcher(room.config);
+  const TrackingGuard guard(room.config, room.config, room.config);
   const Pose2 prediction{room.truth.x + 0.03, room.truth.y, room.truth.theta + 0.02};
   const MatchResult climb = matcher.match(room.map, prediction, room.scan);
   const MatchResult found = guard.search(matcher, room.map, prediction, room.scan);
@@ -95,8 +95,8 @@ TEST(TrackingGuardTest, ARightClimbIsNotMoved) {
 
 TEST(TrackingGuardTest, AnEmptyMapIsNoMatch) {
   const Room room;
-  const ScanMatcher matcher(scan_matcher_params(room.config));
-  const TrackingGuard guard(room.config);
+  const ScanMatcher matcher(room.config);
+  const TrackingGuard guard(room.config, room.config, room.config);
   const GridMap empty(0.05);
   const Pose2 prediction{1.0, 2.0, 0.5};
   const MatchResult found = guard.search(matcher, empty, prediction, room.scan);
@@ -108,7 +108,7 @@ TEST(TrackingGuardTest, AnEmptyMapIsNoMatch) {
 
 TEST(TrackingGuardTest, DueWhenTheBestClimbFallsFarBelowTheTypicalScore) {
   SlamConfig c;  // guard_score_ratio 0.5, no turn trigger
-  TrackingGuard guard(c);
+  TrackingGuard guard(c, c, c);
   EXPECT_FALSE(guard.due(0.0, 10.0));  // nothing typical yet; the turn alone is off
   guard.observe(0.8);
   EXPECT_DOUBLE_EQ(0.8, guard.typical_score_fraction());
@@ -118,19 +118,19 @@ TEST(TrackingGuardTest, DueWhenTheBestClimbFallsFarBelowTheTypicalScore) {
   EXPECT_NEAR(0.76, guard.typical_score_fraction(), 1e-12);
 
   c.guard_turn_rate_rad_s = 1.0;
-  const TrackingGuard turning(c);
+  const TrackingGuard turning(c, c, c);
   EXPECT_TRUE(turning.due(0.9, 1.0));
   EXPECT_FALSE(turning.due(0.9, 0.99));
 
   c.tracking_guard = false;
-  const TrackingGuard off(c);
+  const TrackingGuard off(c, c, c);
   EXPECT_FALSE(off.due(0.0, 100.0));
   EXPECT_FALSE(off.enabled());
 }
 
 TEST(TrackingGuardTest, APoorScanThatTheSearchCannotBeatIsNotALostFilter) {
   SlamConfig c;  // guard_min_gain 0.5
-  const TrackingGuard guard(c);
+  const TrackingGuard guard(c, c, c);
   EXPECT_FALSE(guard.beats(100.0, 121.0));  // people, glass: the search does little better
   EXPECT_TRUE(guard.beats(100.0, 151.0));
   EXPECT_FALSE(guard.beats(100.0, 149.0));  // a particle whose climb was nearly as good keeps it
