@@ -31,8 +31,8 @@ struct SlamConfig {
   double min_range_m = 0.0;      // readings <= this are invalid
   // A no-return (>= max_range_m) clears free space in the output map up to
   // this range only (0: never; the particle maps never see it): cleared to
-  // the max range, no-returns through doors and windows spray a third of
-  // Intel's free cells outside the building (docs/MAPS.md). A reading beyond
+  // the max range, no-returns through doors and windows spray free space far
+  // outside the building (docs/MAPS.md). A reading beyond
   // usable_range_m but below the max range is a real return and clears up to
   // usable_range_m.
   double no_return_free_range_m = 5.0;
@@ -66,7 +66,7 @@ struct SlamConfig {
   // Also climb from the particle's odometry prediction x_{t-1} ⊕ u_t (its pose
   // at its last update moved by the odometry since, without the sampled noise)
   // and keep the higher score (ScanMatcher::match_best_of). Twice the matching
-  // time; docs/LOOP-CLOSURE.md has what it does on MIT Killian Court.
+  // time (docs/design/filter.md, "Scan-matched proposal").
   bool match_from_odometry = false;
 
   // --- improved proposal: sample around the mode, draw from N(μ, Σ) ------------
@@ -86,8 +86,8 @@ struct SlamConfig {
   // --- local guard (TrackingGuard: a correlative search where the climb is lost) ----
   // Searched when the best climb scores below guard_score_ratio x the typical
   // score per beam, or the odometry turned at guard_turn_rate_rad_s or faster
-  // (0: never for that alone; at 1 rad/s it moved tail particles and made
-  // ACES worse, docs/LOOP-CLOSURE.md); the filter is lost when the
+  // (0: never for that alone: it moves tail particles where nothing was
+  // lost, docs/design/guard.md); the filter is lost when the
   // best search beats the best climb by guard_min_gain, and then a particle
   // takes its search's pose if it beats its own climb by as much.
   bool tracking_guard = true;
@@ -95,12 +95,12 @@ struct SlamConfig {
   double guard_turn_rate_rad_s = 0.0;
   // The window: ± this in x and y around the odometry prediction, ± this in θ.
   // Odometry that under-reports a turn does not trigger the angular update, so
-  // a whole slip can land in one update (docs/LOOP-CLOSURE.md, section 7).
+  // a whole slip can land in one update (docs/design/guard.md).
   double guard_linear_m = 0.5;
   double guard_angular_rad = 1.0;     // 57 deg
   double guard_max_range_m = 15.0;    // scan points beyond are not searched
   // A lost filter's search beats its climbs several times over; a poor scan's
-  // by a few percent (the ratios measured: docs/LOOP-CLOSURE.md, section 7).
+  // by a little (docs/design/guard.md).
   double guard_min_gain = 0.5;
 
   // --- loop closure (LoopCloser: the back-end beside the filter) -------------------
@@ -135,9 +135,10 @@ struct SlamConfig {
   double chain_sigma_per_m = 0.02;
   double chain_sigma_rad = 0.002;
   double chain_sigma_rad_per_m = 0.002;
-  // Below these the filter's own matcher holds the map (its basin is ~0.1-0.2 m),
-  // and a rebuild only perturbs it (measured on Intel: corrections of 0.1-0.17 m
-  // made seeds 0 and 4 worse); beyond them the path has drifted out of reach.
+  // Below these the filter's own matcher holds the map (they lie beyond its
+  // basin), and a rebuild from closures at the level of their own error only
+  // perturbs it; beyond them the path has drifted out of reach
+  // (docs/design/back-end.md, "Pose graph and pruning").
   double loop_min_correction_m = 0.25;  // the map is rebuilt when the current pose moves more
   double loop_min_correction_rad = 0.05;
   // A correction beyond those is taken when the next search agrees to within:
@@ -146,8 +147,8 @@ struct SlamConfig {
 
   // --- path refinement (path_refinement.h: at the end of the run) ----------------
   // Rounds of matching every update's scan against the finished map, the map
-  // rebuilt after each (0: off). Measured on the three logs, seeds 0-4
-  // (docs/LOOP-CLOSURE.md, section 8): each round gains less; 10 ~ 1 s on Intel.
+  // rebuilt after each (0: off); each round gains less than the one before
+  // (docs/design/refinement.md; the cost per run: docs/BENCHMARKS.md).
   int refine_rounds = 10;
 
   // Returns one message per bad value ("particles must be >= 1, got 0"); empty if valid.

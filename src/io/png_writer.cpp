@@ -13,8 +13,8 @@
 
 namespace rbpf {
 
-// zlib's level for the IDAT stream: 6 takes a fifth of level 9's time for
-// 2-20% more bytes (docs/MAPS.md), which counts on a board saving every few
+// zlib's level for the IDAT stream: 6 takes a fraction of level 9's time for
+// a few more bytes (docs/MAPS.md), which counts on a board saving every few
 // seconds (--save-every). The pixels are the same at any level.
 constexpr int kPngZlibLevel = 6;
 

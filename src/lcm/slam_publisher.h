@@ -41,7 +41,7 @@ struct PublishOptions {
   std::string channel_prefix = "RBPF_";
   int map_every_updates = 10;
   int keyframe_every_maps = 10;   // the first map is a keyframe too
-  int tile_size_cells = 64;       // 3.2 m at 5 cm: a tile compresses to ~0.1-1 KB
+  int tile_size_cells = 64;       // 3.2 m at 5 cm
   int max_particles_sent = 1000;
   int max_path_poses = 10000;
   size_t max_batch_bytes = 48 * 1024;  // one UDP datagram, not fragmented

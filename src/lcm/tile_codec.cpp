@@ -9,7 +9,7 @@ namespace rbpf {
 std::vector<uint8_t> compress_cells(const std::vector<int8_t>& cells) {
   uLongf size = compressBound(static_cast<uLong>(cells.size()));
   std::vector<uint8_t> out(size);
-  // Level 6: on map tiles (long runs of unknown and free) as small as 9, 3x faster.
+  // Level 6: on map tiles (long runs of unknown and free) nearly as small as 9, and faster.
   if (compress2(out.data(), &size, reinterpret_cast<const Bytef*>(cells.data()),
                 static_cast<uLong>(cells.size()), 6) != Z_OK)
     throw std::runtime_error("zlib: cannot compress a map tile");

@@ -10,9 +10,7 @@
 // so the accumulated error does not depend on the 50 Hz integration rate or
 // on scan_rate_hz: after driving 1 m (turning 1 rad) the error std is exactly
 // the option value, after L metres sqrt(L) times that. At the defaults the
-// heading error after the ~139 m of a 300 s office run is ~0.24 rad (1 sigma);
-// on the closed loop the position drift peaks at ~2-5 m (seeds 1-12), a few
-// % of the 60 m lap, and ends at 0.5-3.5 m.
+// heading error after the ~139 m of a 300 s office run is ~0.24 rad (1 sigma).
 //
 // Systematic errors (all off by default; none of them draws random numbers,
 // so the noise above is the same with or without them). Before the noise is
@@ -40,10 +38,9 @@
 // wall, so neither error by itself leaves a mapped loop open. In big-loop the
 // bare stretch of the north corridor is where the matcher cannot see how far
 // the robot went: there the filter takes the odometry's distance, elsewhere
-// much less of the scale error: odom_scale_error = 0.1 with
-// odom_rot_bias_per_m = 0.002 over 520 s (a lap and ~30 m) brought the
-// 30-particle filter (map defaults, no loop closure) back to the start
-// 1.2-4.5 m off at seeds 1-10, where either option alone gave under 0.5 m.
+// much less of the scale error: odom_scale_error with odom_rot_bias_per_m
+// over a lap and more brings the filter alone (no loop closure) back to the
+// start metres off, where either option alone leaves the loop nearly closed.
 //
 // Randomness comes from sim/rng.h (xoshiro256**, Box-Muller), so the files
 // are identical for identical options on every run.

@@ -1,5 +1,5 @@
 // Accuracy on the benchmark logs at N = 30, seed 0: the defaults (loop closure
-// on) against the loop-closure issue's bounds, and --preset gmapping against
+// on) against the bounds the back-end is held to, and --preset gmapping against
 // GMapping's own figures (parity). Skipped when the logs are absent. The
 // spread over seeds is tools/results.py's (docs/RESULTS.md), not CI's.
 #include <gtest/gtest.h>
@@ -77,7 +77,7 @@ INSTANTIATE_TEST_SUITE_P(Benchmarks, DatasetAccuracy,
                          // --preset gmapping: the RBPF core's acceptance bounds and, on
                          // MIT, upstream GMapping's 1.32 m (its loops stay open).
                          // Intel's free space outside the walls: <= 3% with no-returns
-                         // clearing 5 m (measured 1.2%; 34.8% when they cleared 50 m).
+                         // clearing 5 m (docs/MAPS.md: far more when they cleared 50 m).
                          ::testing::Values(DatasetCase{"intel", "", 0.040, 0.03}, DatasetCase{"aces", "", 0.050},
                                            DatasetCase{"mit-killian", "", 0.10},
                                            DatasetCase{"intel", "gmapping", 0.040},

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Odometry as its own stream, as on a robot (issue #16, item 1):
+# Odometry as its own stream, as on a robot:
 #   1. `simulate --odom-rate 50` writes exact-time ODOM lines at their own
 #      phase beside the scans, and `map` (which reads each scan's own
 #      odometry) maps that log exactly as the log without them;

@@ -12,9 +12,8 @@
 // held where it already is and every correction is damped. The updates are
 // split in two folds by the parity of their index along the path; each fold is
 // matched on the map of the other one (its neighbours one update away, at most
-// linear_update_m or angular_update_rad of travel, see the same walls). Measured
-// on the three logs (docs/LOOP-CLOSURE.md, section 8): every seed of every log
-// gains over matching on the full map.
+// linear_update_m or angular_update_rad of travel, see the same walls)
+// (docs/design/refinement.md, "The held-out folds").
 //
 // One round: each node's scan climbs (ScanMatcher::match, the filter's
 // matcher and parameters) from the node's pose; the caller then rebuilds the

@@ -24,8 +24,8 @@ class ParticleBudget {
   bool enabled() const { return budget_bytes_ > 0; }
   // Bytes the filter's own structures may use: 70% of the budget (the rest
   // covers the program, the allocator's slack and fragmentation, and
-  // transient buffers; measured on MIT Killian, peak RSS runs ~40% above the
-  // filter's own bytes) minus the reserve.
+  // transient buffers: peak RSS runs well above the filter's own bytes)
+  // minus the reserve (docs/design/memory.md).
   uint64_t usable_bytes(uint64_t reserve_bytes) const;
   // The particle count to resample to next; held_bytes is what the filter
   // expects to hold after the next update.

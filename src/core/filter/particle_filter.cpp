@@ -38,8 +38,9 @@ int resolve_threads(int requested) {
 // A parallel region costs a few microseconds to start, and on a loaded
 // machine a thread that was descheduled makes the others wait for it. Steps
 // whose work per particle is tiny run in parallel only when there are enough
-// particles to pay for that: sampling a pose takes ~50 ns, copying a particle
-// or writing a scan into its map a few microseconds; matching (~1 ms) always.
+// particles to pay for that: sampling a pose costs far less than starting a
+// region, copying a particle or writing a scan into its map about as much;
+// matching, the bulk of an update, always runs in parallel.
 // Results do not depend on it: each particle's work is the same either way.
 constexpr int kParallelMotionMin = 512;
 constexpr int kParallelCopyMin = 64;
@@ -87,9 +88,9 @@ bool ParticleFilter::process_scan(const LaserScan& input) {
     ++stats_.rejected_invalid;
     return false;
   }
-  // Logs of real robots carry timestamp jitter (Intel's go back by up to
-  // 0.9 s): a scan older than the previous one is counted and processed in
-  // arrival order; only the temporal update policy looks at time.
+  // Logs of real robots carry timestamp jitter (their times can go back): a
+  // scan older than the previous one is counted and processed in arrival
+  // order; only the temporal update policy looks at time.
   if (initialised_ && input.timestamp_s < scans_.back().timestamp_s) ++stats_.time_backwards;
   ++stats_.scans;
   // The filter works in continuous odometry: raw odometry composed with the

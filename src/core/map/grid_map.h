@@ -19,8 +19,8 @@
 // and tiles its own scans changed; the rest stay the parent's. A particle
 // costs one block pointer per 16 x 16 tiles of the bounding box, not one per tile.
 // Tiles are 16 x 16 cells (1.5 KiB): a far endpoint makes a particle copy
-// that little, which is what lets N = 300 live in 1 GiB on MIT Killian Court
-// (docs/LOOP-CLOSURE.md, section 4).
+// that little, so that many particles fit a memory budget on a large map
+// (docs/design/memory.md).
 // Thread-safety: distinct GridMap objects may be read and written from
 // different threads even when they share blocks and tiles; one GridMap is not
 // safe to write from two threads.

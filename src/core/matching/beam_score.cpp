@@ -143,7 +143,7 @@ constexpr auto kSearchCells = [](const Search& q, TileCache&, const BeamPoint& b
 
 // Each beam's endpoint, then its window with `window_search` (kSearch,
 // kSearch3 or kSearchCells), one beam at a time: without vector lanes there is nothing
-// to stage in blocks (on armhf, staging cost 5% of all instructions).
+// to stage in blocks (on armhf, staging cost instructions; docs/BOARDS.md).
 // `q` must be a local of the caller's (not reachable through `out`), so that
 // the frame, the cell size and the tile index stay in registers instead of
 // being reloaded after every store of a result.

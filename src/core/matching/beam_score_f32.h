@@ -5,8 +5,8 @@
 //
 // Why: ARMv7 NEON has no double lanes, so the double search on armhf is
 // scalar VFP. In float one beam's window row (four cells, the fourth
-// ignored) is one vld3 and a handful of four-lane operations (issue #18;
-// docs/BOARDS.md has the counts). The armhf build's ScanMatcher uses it
+// ignored) is one vld3 and a handful of four-lane operations
+// (docs/design/matcher.md, "The float NEON twin"; docs/BOARDS.md has the counts). The armhf build's ScanMatcher uses it
 // (kMatchInSinglePrecision); every other build keeps double.
 //
 // The rule, in a local frame, so that precision does not depend on where the

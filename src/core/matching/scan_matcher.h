@@ -8,8 +8,8 @@
 // beam (same kernel offset) is not. GMapping's check reads a cell half a map
 // away (its offset is computed with world2map of a difference vector), so in
 // effect it has none; rbpf-slam offers the check as documented but leaves it
-// off by default: on Intel it raises the error from 0.040 m to 0.055 m
-// (docs/RESULTS.md). With μ the mean endpoint of the nearest qualifying cell,
+// off by default: it makes the benchmark logs' maps worse
+// (docs/design/matcher.md). With μ the mean endpoint of the nearest qualifying cell,
 //     d² = |e - μ|²,
 //     score(x)  = Σ_beams exp(-d² / sigma)            (beams with a match)
 //     log p(z|x) = Σ_beams -d² / lsigma, or -0.5 / lsigma for a beam with no match.

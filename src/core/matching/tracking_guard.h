@@ -1,6 +1,6 @@
 // TrackingGuard: a local correlative search for a particle whose hill climb
-// is lost (issue #15, the "local guard"; Cartographer's real-time correlative
-// scan matcher plays this part in Hess et al. 2016).
+// is lost (the "local guard", docs/design/guard.md; Cartographer's real-time
+// correlative scan matcher plays this part in Hess et al. 2016).
 //
 // The filter's climb (ScanMatcher::match) reaches about ±0.1 m and ±0.1 rad
 // from where it starts; wheel odometry that under-reports a fast turn (slip,
