@@ -39,8 +39,9 @@ struct LoopClosureOptions {
   double chain_sigma_rad = 0.002;
   double chain_sigma_rad_per_m = 0.002;
   // Below these the filter's own matcher holds the map (its basin is a few
-  // cells), and a rebuild only perturbs it; beyond them the path has drifted
-  // out of its reach.
+  // cells), and a rebuild from closures at the level of their own error only
+  // perturbs it; beyond them the path has drifted out of its reach
+  // (docs/design/back-end.md, "Pose graph and pruning").
   double loop_min_correction_m = 0.25;  // the map is rebuilt when the current pose moves more
   double loop_min_correction_rad = 0.05;
   // A correction beyond those is taken when the next search agrees to within:

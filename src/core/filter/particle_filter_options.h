@@ -47,7 +47,7 @@ struct ParticleFilterOptions : SensorOptions,
   // Also climb from the particle's odometry prediction x_{t-1} (+) u_t (its
   // pose at its last update moved by the odometry since, without the sampled
   // noise) and keep the higher score (ScanMatcher::match_best_of): twice the
-  // matching time.
+  // matching time (docs/design/filter.md, "Scan-matched proposal").
   bool match_from_odometry = false;
 
   // --- resampling --------------------------------------------------------------
