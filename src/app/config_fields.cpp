@@ -120,4 +120,30 @@ std::string describe_config_fields() {
   return os.str();
 }
 
+std::string config_fields_markdown() {
+  const SlamConfig defaults;
+  std::ostringstream os;
+  os << "# Parameters\n\n"
+     << "Every parameter of `rbpf-slam map` and `live`, as a config file's key or `--set name=value`\n"
+     << "(defaults < `--preset` < config file < `--set` < flags). Generated from the table in\n"
+     << "`src/core/config_table.cpp` (`tests/app/config_fields_test.cpp` fails when this page differs\n"
+     << "from it; `RBPF_WRITE_DOCS=1` makes that test write it). The defaults live in each module's\n"
+     << "options struct; the gmapping column is what `--preset gmapping` sets (blank: left as it is).\n\n"
+     << "| name | default | range | gmapping | meaning |\n|---|---|---|---|---|\n";
+  for (const Field& f : fields()) {
+    os << "| `" << f.name << "` | ";
+    std::visit([&](auto member) { os << nlohmann::json(defaults.*member).dump(); }, f.member);
+    os << " | " << (f.range ? f.range->rule : "any") << " | ";
+    if (f.gmapping)
+      std::visit(
+          [&](auto member) {
+            using T = std::decay_t<decltype(defaults.*member)>;
+            os << nlohmann::json(static_cast<T>(*f.gmapping)).dump();
+          },
+          f.member);
+    os << " | " << f.help << " |\n";
+  }
+  return os.str();
+}
+
 }  // namespace rbpf

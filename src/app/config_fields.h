@@ -34,4 +34,8 @@ nlohmann::json config_to_json(const SlamConfig& config);
 // "name = default    # description; range" lines, one per parameter.
 std::string describe_config_fields();
 
+// The parameter list of docs/design/parameters.md: a Markdown table of every
+// parameter's name, default, range, gmapping preset value and description.
+std::string config_fields_markdown();
+
 }  // namespace rbpf

@@ -4,3 +4,5 @@ rbpf_add_test(board_profile_test SOURCES board_profile_test.cpp LIBS rbpf_app_su
 rbpf_add_test(slam_options_test SOURCES slam_options_test.cpp LIBS rbpf_app_support)
 # MappingSession when the filter runs out of memory (tests/core/failing_new.h).
 rbpf_add_test(mapping_session_test SOURCES mapping_session_test.cpp LIBS rbpf_app_support ZLIB::ZLIB)
+# The parameter table: names, ranges, JSON, the preset and docs/design/parameters.md.
+rbpf_add_test(config_fields_test SOURCES config_fields_test.cpp LIBS rbpf_app_support)
