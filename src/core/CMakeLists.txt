@@ -21,6 +21,7 @@ add_library(rbpf_core STATIC
   odometry/odometry_buffer.cpp
   odometry/time_offset_fit.cpp
   odometry/corrected_odometry.cpp
+  odometry/scan_pairing.cpp
   backend/loop_closer.cpp
   backend/path_refinement.cpp
   slam_pipeline.cpp

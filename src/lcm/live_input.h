@@ -1,28 +1,17 @@
 // LiveInput: laser and odometry from LCM, paired into LaserScans for the filter.
 //
-// A receive thread handles LCM and never waits for the filter. Odometry goes
-// into an OdometryBuffer; each laser message, at its time t = utime +
-// laser_time_offset_s, gets the odometry interpolated at t (core/odometry/odometry_buffer.h).
-// A scan newer than the newest odometry waits for the next message, at most
-// odometry_wait_s of wall time; then it is extrapolated if it lies within
-// max_extrapolation_s of the newest, else dropped. Scans older than the
-// buffer, inside an odometry gap or stamped before the previous scan are
-// dropped too; each reason has its counter. (pairing = kLatest is the older
-// rule, each scan with the latest odometry message, kept for comparison.)
-// Paired scans are queued; when max_pending are already waiting (an update is
-// still running as the next scans arrive), the oldest is dropped and counted,
-// GMapping's "skipped steps". Messages that do not decode, or fail the checks
-// of input_decoder.h, are counted and ignored.
-//
-// report_update() hands back the filter's matches, from which a TimeOffsetFit
-// estimates the offset that would explain them best (stats().time_offset).
+// A receive thread handles LCM and never waits for the filter. Which odometry
+// each scan gets, how long it may wait for it, which scans are dropped and
+// why, and the time offset fit are the policy of core/odometry/scan_pairing.h;
+// LiveInput feeds it the decoded messages and the wall time (also every 20 ms
+// while scans wait), and hands its ready scans to next(). Messages that do
+// not decode, or fail the checks of input_decoder.h, are counted and ignored.
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -32,6 +21,7 @@
 
 #include "core/common/laser_scan.h"
 #include "core/odometry/odometry_buffer.h"
+#include "core/odometry/scan_pairing.h"
 #include "core/odometry/time_offset_fit.h"
 #include "lcm/input_decoder.h"
 
@@ -41,8 +31,6 @@ class ReceiveBuffer;
 }
 
 namespace rbpf {
-
-enum class OdometryPairing { kInterpolate, kLatest };
 
 struct LiveInputOptions {
   std::string lcm_url;                  // "" : $LCM_DEFAULT_URL, else LCM's default
@@ -105,33 +93,20 @@ class LiveInput {
   void count_out_of_memory() noexcept;
   void reject(const std::string& channel, const std::string& why);
   void receive_loop();
-  // Pairs the waiting scans that can be paired now, in order; with
-  // `now_wall` past a scan's deadline it is extrapolated or dropped.
-  void pair_waiting(std::chrono::steady_clock::time_point now_wall);
-  void enqueue(LaserScan&& scan);
-  void trim_fit_odometry();
+  // After a call into pairing_: its rejections counted as this channel's,
+  // and next() woken when a scan is ready.
+  void after_pairing();
+  double wall_s() const;  // the wall time the pairing's waits count in
 
   LiveInputOptions options_;
+  // Before lcm_: its parameter checks come before LCM starts.
+  ScanPairing pairing_;
   std::unique_ptr<lcm::LCM> lcm_;
   mutable std::mutex mutex_;
   std::condition_variable ready_;
-  struct WaitingScan {
-    LaserScan scan;  // odometry not set yet
-    std::chrono::steady_clock::time_point deadline;
-  };
-  std::deque<WaitingScan> waiting_;  // in time order
-  std::deque<LaserScan> pending_;
-  LiveInputStats stats_;
-  OdometryBuffer odometry_;
-  // The fit's odometry: the same messages, kept as long as an update may
-  // still be reported for them (trimmed by trim_fit_odometry), so that the
-  // fit does not depend on how far behind the filter runs.
-  OdometryBuffer fit_odometry_;
-  TimeOffsetFit fit_;
-  bool handed_out_ = false;
-  double handed_out_s_ = 0.0;  // the time of the scan next() returned last
-  bool have_laser_time_ = false;
-  double last_laser_time_s_ = 0.0;
+  LiveInputStats stats_;  // the transport's counters; the pairing's are added by stats()
+  int64_t pairing_rejected_ = 0;  // the pairing's rejections counted in stats_ so far
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -28,5 +28,6 @@ rbpf_add_test(tracking_guard_test SOURCES matching/tracking_guard_test.cpp LIBS 
 rbpf_add_test(odometry_buffer_test SOURCES odometry/odometry_buffer_test.cpp LIBS rbpf_core)
 rbpf_add_test(time_offset_fit_test SOURCES odometry/time_offset_fit_test.cpp LIBS rbpf_core)
 rbpf_add_test(corrected_odometry_test SOURCES odometry/corrected_odometry_test.cpp LIBS rbpf_core)
+rbpf_add_test(scan_pairing_test SOURCES odometry/scan_pairing_test.cpp LIBS rbpf_core)
 rbpf_add_test(path_refinement_test SOURCES backend/path_refinement_test.cpp LIBS rbpf_core)
 rbpf_add_test(refinement_out_of_memory_test SOURCES backend/refinement_out_of_memory_test.cpp LIBS rbpf_core)
