@@ -7,6 +7,7 @@ add_library(rbpf_app_support STATIC
   resource_usage.cpp
   slam_options.cpp
   mapping_session.cpp
+  run_summary.cpp
 )
 target_include_directories(rbpf_app_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rbpf_app_support PUBLIC rbpf_core rbpf_io rbpf_lcm nlohmann_json::nlohmann_json)

@@ -1,7 +1,5 @@
 #include "app/mapping_session.h"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <new>
@@ -9,6 +7,7 @@
 
 #include "app/config_fields.h"
 #include "app/resource_usage.h"
+#include "app/run_summary.h"
 #include "io/file_output.h"
 #include "io/map_writer.h"
 #include "io/trajectory_io.h"
@@ -87,110 +86,39 @@ void MappingSession::process_scan(const LaserScan& scan, const NodeCounters& cou
   updates_seen_ = s.updates;
 }
 
-nlohmann::json MappingSession::summary_json(const nlohmann::json& source_summary, double wall_s) const {
-  const FilterStats& s = pipeline_.filter().stats();
-  const FilterMemory m = pipeline_.filter().memory();
-  const double mean_update_s = s.updates ? s.total_update_s / static_cast<double>(s.updates) : 0.0;
-  nlohmann::json j;
-  j["log"] = source_;
-  j["scans"] = source_summary;
-  j["scans"]["processed"] = s.updates;
-  j["scans"]["rejected_invalid"] = s.rejected_invalid;
-  j["scans"]["beams_hit"] = s.beams_hit;
-  j["scans"]["time_backwards"] = s.time_backwards;
-  j["scans"]["odometry_jumps"] = s.odometry_jumps;
-  j["filter"] = {{"updates", s.updates},         {"resamplings", s.resamplings},
-                 {"unmatched", s.unmatched},     {"last_neff", s.last_neff},
-                 {"score_evaluations", s.score_evaluations}, {"guard_searches", s.guard_searches}, {"guard_lost", s.guard_lost},
-                 {"guard_particles_moved", s.guard_particles_moved},
-                 {"particles_requested", config_.particles},
-                 {"particles_final", pipeline_.filter().particles().size()}, {"threads", pipeline_.filter().threads()},
-                 {"seed", config_.seed}};
-  j["time_s"] = {{"total", wall_s},
-                 {"updates", s.total_update_s},
-                 {"motion", s.phases.motion_s},
-                 {"matching", s.phases.matching_s},
-                 {"weighting", s.phases.weighting_s},
-                 {"resampling", s.phases.resampling_s},
-                 {"map_update", s.phases.map_update_s}};
-  const LoopStats& ls = pipeline_.loop_closer().stats();
-  const RefinementStats& refinement = pipeline_.refinement();
-  j["loop_closure"] = {{"enabled", config_.loop_closure},
-                       {"searches", ls.searches},
-                       {"found", ls.found},
-                       {"accepted", ls.accepted},
-                       {"rejected_ambiguous", ls.rejected_ambiguous},
-                       {"rejected_inconsistent", ls.rejected_inconsistent},
-                       {"rejected_unconfirmed", ls.rejected_unconfirmed},
-                       {"capped", ls.capped},
-                       {"optimisations", ls.optimisations},
-                       {"corrections", ls.corrections},
-                       {"final_correction", ls.final_correction},
-                       {"time_s", {{"search", ls.search_s},
-                                   {"max_search", ls.max_search_s},
-                                   {"optimise", ls.optimise_s},
-                                   {"max_optimise", ls.max_optimise_s},
-                                   {"rebuild", std::max(0.0, s.phases.rebase_s - refinement.rebuild_s)}}}};
-  nlohmann::json rounds = nlohmann::json::array();
-  for (const RefinementRound& r : refinement.rounds)
-    rounds.push_back({{"mean_move_m", r.mean_move_m}, {"max_move_m", r.max_move_m}, {"mean_turn_rad", r.mean_turn_rad}});
-  // Done at the end of the run: a periodic save has none (rounds_done 0).
-  j["refinement"] = {{"rounds_asked", config_.refine_rounds}, {"rounds_done", refinement.rounds.size()},
-                     {"out_of_memory", refinement_out_of_memory_}, {"rounds", rounds},
-                     {"time_s", {{"match", refinement.match_s}, {"rebuild", refinement.rebuild_s}}}};
-  nlohmann::json closures = nlohmann::json::array();
-  for (const LoopClosure& c : pipeline_.loop_closer().closures())
-    closures.push_back({{"update", c.update}, {"anchor_update", c.anchor_update}, {"score", c.score},
-                        {"second_score", c.second_score}, {"accepted", c.accepted},
-                        {"correction_m", std::hypot(c.pose_after.x - c.pose_before.x, c.pose_after.y - c.pose_before.y)},
-                        {"correction_rad", normalize_angle(c.pose_after.theta - c.pose_before.theta)}});
-  j["loop_closure"]["closures"] = closures;
-  // max: the filter's longest update; max_with_loop_closure: with its loop search, optimisation and rebase.
-  j["update_ms"] = {{"mean", 1e3 * mean_update_s}, {"max", 1e3 * s.max_update_s},
-                    {"max_with_loop_closure", 1e3 * pipeline_.max_update_s()}};
-  j["memory"] = {{"peak_rss_bytes", peak_rss_bytes()},
-                 {"filter_bytes", m.total_bytes()},
-                 {"unique_tiles", m.unique_tiles},
-                 {"unique_blocks", m.unique_blocks},
-                 {"tile_bytes", m.tile_bytes},
-                 {"tile_index_bytes", m.tile_index_bytes},
-                 {"trajectory_nodes", m.trajectory_nodes},
-                 {"trajectory_bytes", m.trajectory_bytes},
-                 {"loop_closure_bytes", m.back_end_bytes}};
-  nlohmann::json changes = nlohmann::json::array();
-  for (const ParticleCountChange& e : s.particle_changes)
-    changes.push_back({{"update", e.update}, {"from", e.from}, {"to", e.to}, {"held_bytes", e.held_bytes}});
-  j["memory_budget"] = {{"budget_bytes", config_.memory_budget_bytes},
-                        {"particle_changes", changes},
-                        {"over_budget_with_one_particle", s.over_budget_with_one_particle}};
-  nlohmann::json trace = nlohmann::json::array();
-  for (const MemorySample& ms : s.memory_trace)
-    trace.push_back({ms.update, ms.particles, ms.filter_bytes, ms.map_bytes, ms.trajectory_bytes, ms.map_area_m2});
-  j["memory_trace"] = {
-      {"columns", {"update", "particles", "filter_bytes", "map_bytes", "trajectory_bytes", "map_area_m2"}},
-      {"rows", trace}};
-  // The RSS at the same samples: measured, so it differs from run to run
-  // (kept apart from the trace, which is identical for any thread count).
-  nlohmann::json rss_updates = nlohmann::json::array();
-  for (size_t i = 0; i < s.memory_trace.size() && i < rss_trace_.size(); ++i)
-    rss_updates.push_back(s.memory_trace[i].update);
-  j["rss_trace"] = {{"update", rss_updates}, {"rss_bytes", rss_trace_}};
+RunSummary MappingSession::run_summary(const nlohmann::json& source_summary, double wall_s) const {
+  const ParticleFilter& filter = pipeline_.filter();
+  RunSummary r;
+  r.log = source_;
+  r.source_summary = source_summary;
+  r.filter = filter.stats();
+  r.memory = filter.memory();
+  r.particles_requested = config_.particles;
+  r.particles_final = filter.particles().size();
+  r.threads = filter.threads();
+  r.seed = config_.seed;
+  r.memory_budget_bytes = config_.memory_budget_bytes;
+  r.max_update_with_loop_closure_s = pipeline_.max_update_s();
+  r.loop_closure_enabled = config_.loop_closure;
+  r.loop = pipeline_.loop_closer().stats();
+  r.closures = pipeline_.loop_closer().closures();
+  r.refine_rounds_asked = config_.refine_rounds;
+  r.refinement = pipeline_.refinement();
+  r.refinement_out_of_memory = refinement_out_of_memory_;
+  r.wall_s = wall_s;
+  r.peak_rss_bytes = peak_rss_bytes();
+  r.rss_trace = rss_trace_;
   if (publisher_) {
-    nlohmann::json channels = nlohmann::json::object();
-    size_t bytes = 0;
-    for (const auto& [name, t] : publisher_->traffic()) {
-      channels[name] = {{"messages", t.messages}, {"bytes", t.bytes}, {"max_message_bytes", t.max_bytes}};
-      bytes += t.bytes;
-    }
-    j["lcm"] = {{"channels", channels}, {"bytes", bytes}, {"map_versions", publisher_->map_version()}};
+    r.published = true;
+    r.lcm_traffic = publisher_->traffic();
+    r.lcm_map_versions = publisher_->map_version();
   }
-  // null, or where the run stopped for want of memory (the outputs end there).
-  j["out_of_memory"] = out_of_memory_.empty() ? nlohmann::json() : nlohmann::json(out_of_memory_);
-  j["map_written"] = map_written_;  // false: rendering it ran out of memory
-  // Which save this set of files is: periodic ones (--save-every) are not final.
-  j["save"] = {{"count", saves_}, {"final", final_}, {"at_scan", pipeline_.filter().stats().scans}};
-  j["config"] = config_to_json(config_);
-  return j;
+  r.out_of_memory = out_of_memory_;
+  r.map_written = map_written_;
+  r.saves = saves_;
+  r.final_save = final_;
+  r.config = config_to_json(config_);
+  return r;
 }
 
 void MappingSession::write_outputs(const std::string& out_dir, const nlohmann::json& source_summary) {
@@ -216,7 +144,7 @@ void MappingSession::write_outputs(const std::string& out_dir, const nlohmann::j
   // The log path and the reader's messages may be any bytes, not UTF-8
   // (a Latin-1 file name): dump() replaces invalid sequences with U+FFFD.
   const std::string summary =
-      summary_json(source_summary, wall_s).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+      run_summary_json(run_summary(source_summary, wall_s)).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   io_detail::write_whole_file((dir / "summary.json").string(), summary + "\n");
   last_save_ = std::chrono::steady_clock::now();
 }

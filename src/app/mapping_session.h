@@ -1,6 +1,6 @@
 // MappingSession: the pipeline (filter + loop closure) with what runs around it in `map` and `live`:
 // the memory budget's messages, the RSS trace, the optional LCM publisher,
-// and the output files (map, trajectory.txt, summary.json).
+// and the output files (map, trajectory.txt, summary.json, whose schema is app/run_summary.h).
 #pragma once
 
 #include <chrono>
@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/run_summary.h"
 #include "core/filter/particle_filter.h"
 #include "core/slam_pipeline.h"
 #include "core/slam_config.h"
@@ -64,7 +65,8 @@ class MappingSession {
 
  private:
   void process_scan(const LaserScan& scan, const NodeCounters& counters);
-  nlohmann::json summary_json(const nlohmann::json& source_summary, double wall_s) const;
+  // What summary.json says now (app/run_summary.h).
+  RunSummary run_summary(const nlohmann::json& source_summary, double wall_s) const;
   // Writes the outputs (the map when it can be rendered); throws on a failed write.
   void write_outputs(const std::string& out_dir, const nlohmann::json& source_summary);
   NodeCounters with_rss(NodeCounters counters) const;

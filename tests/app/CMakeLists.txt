@@ -4,3 +4,5 @@ rbpf_add_test(board_profile_test SOURCES board_profile_test.cpp LIBS rbpf_app_su
 rbpf_add_test(slam_options_test SOURCES slam_options_test.cpp LIBS rbpf_app_support)
 # MappingSession when the filter runs out of memory (tests/core/failing_new.h).
 rbpf_add_test(mapping_session_test SOURCES mapping_session_test.cpp LIBS rbpf_app_support ZLIB::ZLIB)
+# summary.json's schema (run_summary.h) on hand-made runs.
+rbpf_add_test(run_summary_test SOURCES run_summary_test.cpp LIBS rbpf_app_support)
