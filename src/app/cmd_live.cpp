@@ -6,7 +6,6 @@
 // the start until the first one), then writes the same files as `map`; with
 // --save-every, also every that many seconds while it runs.
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include "app/mapping_session.h"
 #include "app/slam_options.h"
 #include "core/common/laser_scan.h"
+#include "core/common/stopwatch.h"
 #include "core/odometry/corrected_odometry.h"
 #include "lcm/live_input.h"
 #include "lcm/robot_pose_publisher.h"
@@ -147,7 +147,7 @@ void run_live(LiveArgs a) {
   std::fflush(stdout);
 
   LaserScan scan;
-  auto last_scan = std::chrono::steady_clock::now();  // the idle time counts from the start
+  Stopwatch since_scan;  // the idle time counts from the start
   int64_t rejected_reported = 0;
   while (!g_stop) {
     if (input.next(scan, 0.1)) {
@@ -161,10 +161,10 @@ void run_live(LiveArgs a) {
           robot_pose->set_correction(static_cast<int>(f.stats().updates),
                                      {best, particle_covariance(f.particles(), f.weights())}, scan.odometry);
       }
-      last_scan = std::chrono::steady_clock::now();
+      since_scan.restart();
       if (session.save_due(a.save_every_s)) session.save(a.out_dir, source_summary(input.stats(), a.input, robot_pose.get()));
     } else if (a.idle_exit_s > 0 &&
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - last_scan).count() > a.idle_exit_s) {
+               since_scan.seconds() > a.idle_exit_s) {
       break;
     }
     const LiveInputStats s = input.stats();

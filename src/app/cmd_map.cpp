@@ -10,6 +10,7 @@
 #include "app/mapping_session.h"
 #include "app/progress.h"
 #include "app/slam_options.h"
+#include "core/common/stopwatch.h"
 #include "io/carmen_reader.h"
 
 namespace rbpf {
@@ -54,12 +55,12 @@ void run_map(const MapArgs& a) {
   LaserScan scan;
   bool first = true;
   double log_t0 = 0.0;
-  const auto wall_t0 = std::chrono::steady_clock::now();
+  const Stopwatch wall;
   while (reader.next_scan(scan)) {
     if (a.realtime) {  // wait until the scan's time, relative to the first scan
       if (first) log_t0 = scan.timestamp_s;
       const double due_s = scan.timestamp_s - log_t0;
-      if (due_s > 0.0) std::this_thread::sleep_until(wall_t0 + std::chrono::duration<double>(due_s));
+      if (due_s > 0.0) std::this_thread::sleep_until(wall.started() + std::chrono::duration<double>(due_s));
     }
     first = false;
     NodeCounters counters;

@@ -140,18 +140,18 @@ void MappingSession::write_outputs(const std::string& out_dir, const nlohmann::j
     map_written_ = false;  // the map files are the previous save's, if any
     last_map_ = MapImage{};
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double wall_s = run_watch_.seconds();
   // The log path and the reader's messages may be any bytes, not UTF-8
   // (a Latin-1 file name): dump() replaces invalid sequences with U+FFFD.
   const std::string summary =
       run_summary_json(run_summary(source_summary, wall_s)).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   io_detail::write_whole_file((dir / "summary.json").string(), summary + "\n");
-  last_save_ = std::chrono::steady_clock::now();
+  since_save_.restart();
 }
 
 bool MappingSession::save_due(double every_s) const {
   return every_s > 0.0 && pipeline_.filter().stats().scans > 0 &&
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_save_).count() >= every_s;
+         since_save_.seconds() >= every_s;
 }
 
 bool MappingSession::save(const std::string& out_dir, const nlohmann::json& source_summary) {
@@ -162,7 +162,7 @@ bool MappingSession::save(const std::string& out_dir, const nlohmann::json& sour
   } catch (const std::exception& e) {
     // A periodic save that fails (disk full, out of memory) must not end the
     // run: the next one, or the final one, tries again.
-    last_save_ = std::chrono::steady_clock::now();
+    since_save_.restart();
     std::fprintf(stderr, "warning: periodic save to %s failed: %s; mapping goes on\n", out_dir.c_str(), e.what());
     return false;
   }

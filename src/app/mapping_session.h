@@ -3,7 +3,6 @@
 // and the output files (map, trajectory.txt, summary.json, whose schema is app/run_summary.h).
 #pragma once
 
-#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/run_summary.h"
+#include "core/common/stopwatch.h"
 #include "core/filter/particle_filter.h"
 #include "core/slam_pipeline.h"
 #include "core/slam_config.h"
@@ -75,7 +75,7 @@ class MappingSession {
   SlamPipeline pipeline_;
   std::unique_ptr<SlamPublisher> publisher_;
   std::string source_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  Stopwatch run_watch_;  // since the session began
   size_t changes_seen_ = 0;
   size_t updates_seen_ = 0;
   std::vector<size_t> rss_trace_;  // RSS at each memory-trace sample
@@ -85,7 +85,7 @@ class MappingSession {
   bool map_written_ = false;
   size_t saves_ = 0;
   bool final_ = false;
-  std::chrono::steady_clock::time_point last_save_ = start_;
+  Stopwatch since_save_;  // since the session began or last saved
   MapImage last_map_;  // the map the last write rendered, for the final publish
 };
 

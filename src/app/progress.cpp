@@ -8,19 +8,16 @@ namespace rbpf {
 
 Progress::Progress(std::string label)
     : label_(std::move(label)),
-      enabled_(isatty(STDERR_FILENO) == 1),
-      start_(std::chrono::steady_clock::now()),
-      last_draw_(start_) {}
+      enabled_(isatty(STDERR_FILENO) == 1) {}
 
 Progress::~Progress() { finish(); }
 
 void Progress::update(double fraction, size_t scans, size_t updates) {
   if (!enabled_) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (drawn_ && now - last_draw_ < std::chrono::milliseconds(200)) return;
-  last_draw_ = now;
+  const double elapsed = since_start_.seconds();
+  if (drawn_ && elapsed - last_draw_s_ < 0.2) return;
+  last_draw_s_ = elapsed;
   drawn_ = true;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
   std::fprintf(stderr, "\r%s: %zu scans  %5.1f%%  %zu updates  %.1f updates/s   ", label_.c_str(),
                scans, 100.0 * fraction, updates, elapsed > 0 ? updates / elapsed : 0.0);
   std::fflush(stderr);

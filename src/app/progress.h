@@ -1,8 +1,9 @@
 // A one-line progress display on a terminal; silent when stderr is not a TTY.
 #pragma once
 
-#include <chrono>
 #include <string>
+
+#include "core/common/stopwatch.h"
 
 namespace rbpf {
 
@@ -18,7 +19,8 @@ class Progress {
   std::string label_;
   bool enabled_;
   bool drawn_ = false;
-  std::chrono::steady_clock::time_point start_, last_draw_;
+  Stopwatch since_start_;
+  double last_draw_s_ = 0.0;  // since_start_ at the latest draw
 };
 
 }  // namespace rbpf

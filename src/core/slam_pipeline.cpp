@@ -1,8 +1,8 @@
 #include "core/slam_pipeline.h"
 
 #include <algorithm>
-#include <chrono>
 
+#include "core/common/stopwatch.h"
 #include "core/trajectory/trajectory_tree.h"
 
 namespace rbpf {
@@ -12,7 +12,7 @@ SlamPipeline::SlamPipeline(const SlamConfig& config)
 
 bool SlamPipeline::process(const LaserScan& scan) {
   corrected_ = false;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   if (!filter_.process(scan)) return false;
   if (config_.loop_closure && !filter_.particles().empty()) {
     const std::vector<const TrajectoryNode*> path = filter_.best_path();
@@ -22,14 +22,13 @@ bool SlamPipeline::process(const LaserScan& scan) {
     }
     filter_.set_back_end_bytes(loops_.memory_bytes());
   }
-  max_update_s_ = std::max(max_update_s_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  max_update_s_ = std::max(max_update_s_, watch.seconds());
   return true;
 }
 
 void SlamPipeline::finish() {
   if (finished_) return;
   finished_ = true;
-  using Clock = std::chrono::steady_clock;
   if (config_.loop_closure && !filter_.failed() && !filter_.particles().empty()) {
     const std::vector<const TrajectoryNode*> path = filter_.best_path();
     if (const auto poses = loops_.final_correction(path)) filter_.rebase(*poses);
@@ -39,14 +38,14 @@ void SlamPipeline::finish() {
     const std::vector<const TrajectoryNode*> path = filter_.best_path();
     if (path.size() < 2) return;
     RefinementRound round;
-    const auto t0 = Clock::now();
+    Stopwatch watch;
     const MemoryAccount& memory = filter_.memory_account();  // the folds' maps are counted as the filter's
     const std::vector<Pose2> poses =
         refine_path_once(path, config_, filter_.threads(), &round, memory.tiles(), memory.blocks());
-    const auto t1 = Clock::now();
+    const double match_s = watch.lap();
     filter_.rebase(poses);
-    refinement_.match_s += std::chrono::duration<double>(t1 - t0).count();
-    refinement_.rebuild_s += std::chrono::duration<double>(Clock::now() - t1).count();
+    refinement_.match_s += match_s;
+    refinement_.rebuild_s += watch.seconds();
     refinement_.rounds.push_back(round);
   }
 }

@@ -55,7 +55,7 @@ void LiveInput::receive_loop() {
 }
 
 double LiveInput::wall_s() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return wall_.seconds();
 }
 
 void LiveInput::after_pairing() {

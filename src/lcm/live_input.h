@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "core/common/laser_scan.h"
+#include "core/common/stopwatch.h"
 #include "core/odometry/odometry_buffer.h"
 #include "core/odometry/scan_pairing.h"
 #include "core/odometry/time_offset_fit.h"
@@ -106,7 +107,7 @@ class LiveInput {
   std::condition_variable ready_;
   LiveInputStats stats_;  // the transport's counters; the pairing's are added by stats()
   int64_t pairing_rejected_ = 0;  // the pairing's rejections counted in stats_ so far
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  Stopwatch wall_;  // the pairing's wall time: seconds since LiveInput started
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -5,6 +5,7 @@
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 rbpf_add_test(pose_test SOURCES common/pose_test.cpp LIBS rbpf_core)
 rbpf_add_test(random_stream_test SOURCES common/random_stream_test.cpp LIBS rbpf_core)
+rbpf_add_test(stopwatch_test SOURCES common/stopwatch_test.cpp LIBS rbpf_core)
 rbpf_add_test(motion_model_test SOURCES filter/motion_model_test.cpp LIBS rbpf_core)
 rbpf_add_test(grid_map_test SOURCES map/grid_map_test.cpp LIBS rbpf_core)
 rbpf_add_test(scan_points_test SOURCES map/scan_points_test.cpp LIBS rbpf_core)

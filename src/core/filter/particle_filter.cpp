@@ -1,7 +1,6 @@
 #include "core/filter/particle_filter.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -10,6 +9,7 @@
 #include "core/map/occupancy_grid.h"
 #include "core/common/parallel_for.h"
 #include "core/common/random_stream.h"
+#include "core/common/stopwatch.h"
 #include "core/filter/resampler.h"
 #include "core/map/scan_points.h"
 
@@ -19,12 +19,6 @@
 
 namespace rbpf {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 int resolve_threads(int requested) {
   if (requested > 0) return requested;
@@ -82,7 +76,7 @@ void ParticleFilter::keep_only_best() noexcept {
 }
 
 bool ParticleFilter::process_scan(const LaserScan& input) {
-  const Clock::time_point t0 = Clock::now();
+  const Stopwatch watch;
   if (scan_input_problem(input) != nullptr) {
     ++stats_.rejected_invalid;
     return false;
@@ -116,7 +110,7 @@ bool ParticleFilter::process_scan(const LaserScan& input) {
     stats_.beams_hit += points.hits.size();
     initialise(shared, points);
     scans_.push_back({input.timestamp_s, odometry, update_});
-    stats_.total_update_s += seconds_since(t0);
+    stats_.total_update_s += watch.seconds();
     return true;
   }
 
@@ -148,7 +142,7 @@ bool ParticleFilter::process_scan(const LaserScan& input) {
   ++stats_.updates;
   scans_.push_back({input.timestamp_s, odometry, update_});
   account_memory();
-  const double dt = seconds_since(t0);
+  const double dt = watch.seconds();
   stats_.total_update_s += dt;
   stats_.max_update_s = std::max(stats_.max_update_s, dt);
   stats_.last_update_s = dt;
@@ -183,7 +177,7 @@ void ParticleFilter::initialise(const std::shared_ptr<const LaserScan>& scan,
 }
 
 void ParticleFilter::sample_motion(const Pose2& odom_from, const Pose2& odom_to) {
-  const Clock::time_point t0 = Clock::now();
+  const Stopwatch watch;
   const int n = static_cast<int>(particles_.size());
   const uint64_t step = stats_.scans;
   parallel_for(n, threads_, n >= kParallelMotionMin, Schedule::kStatic, [&](int i) {
@@ -191,11 +185,11 @@ void ParticleFilter::sample_motion(const Pose2& odom_from, const Pose2& odom_to)
     Particle& p = particles_[static_cast<size_t>(i)];
     p.pose = motion_.sample(p.pose, odom_from, odom_to, rng);
   });
-  stats_.phases.motion_s += seconds_since(t0);
+  stats_.phases.motion_s += watch.seconds();
 }
 
 void ParticleFilter::match_and_weigh(const ScanPoints& points, double turn_rate_rad_s) {
-  Clock::time_point t0 = Clock::now();
+  const Stopwatch watch;
   const int n = static_cast<int>(particles_.size());
   // Each particle's outcome goes to its own slot and is applied once every
   // match is done: if one throws (out of memory), no particle has been moved
@@ -278,7 +272,7 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points, double turn_rate_
       if (particles_[i].log_weight > particles_[best].log_weight) best = i;
     guard_.observe(TrackingGuard::score_fraction(outcomes[best].match.score, points));
   }
-  stats_.phases.matching_s += seconds_since(t0);
+  stats_.phases.matching_s += watch.seconds();
 }
 
 Pose2 ParticleFilter::odometry_prediction(const Particle& p) const {
@@ -298,7 +292,7 @@ MotionPrior ParticleFilter::motion_prior(const Particle& p) const {
 }
 
 void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& scan) {
-  Clock::time_point t0 = Clock::now();
+  Stopwatch watch;
   const size_t n = particles_.size();
   {  // every particle gets this update's node, or (out of memory) none does
     std::vector<std::shared_ptr<const TrajectoryNode>> nodes(n);
@@ -309,14 +303,14 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   }
   const std::vector<double> w = weights();
   stats_.last_neff = effective_sample_size(w);
-  stats_.phases.weighting_s += seconds_since(t0);
+  stats_.phases.weighting_s += watch.seconds();
 
   // Lowering the count for the budget cannot wait; raising it waits for a
   // resampling the weights ask for.
   const bool shrink = static_cast<size_t>(target_particles_) < n;
   if (!shrink && stats_.last_neff >= config_.resample_threshold * static_cast<double>(n)) return;
 
-  t0 = Clock::now();
+  watch.restart();
   const int count = target_particles_;
   RandomStream rng(config_.seed, kResamplingStream, static_cast<uint64_t>(update_));
   const std::vector<int> picked = low_variance_resample(w, count, rng.uniform());
@@ -333,17 +327,17 @@ void ParticleFilter::resample_if_needed(const std::shared_ptr<const LaserScan>& 
   particles_.swap(next);
   next.clear();  // releases the tiles and nodes of lineages that died
   ++stats_.resamplings;
-  stats_.phases.resampling_s += seconds_since(t0);
+  stats_.phases.resampling_s += watch.seconds();
 }
 
 void ParticleFilter::integrate(const ScanPoints& points) {
-  const Clock::time_point t0 = Clock::now();
+  const Stopwatch watch;
   const int n = static_cast<int>(particles_.size());
   parallel_for(n, threads_, n >= kParallelCopyMin, Schedule::kStatic, [&](int i) {
     Particle& p = particles_[static_cast<size_t>(i)];
     add_hits(points, p.pose, &p.map);
   });
-  stats_.phases.map_update_s += seconds_since(t0);
+  stats_.phases.map_update_s += watch.seconds();
 }
 
 void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
@@ -353,7 +347,7 @@ void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
   if (path_poses.size() != path.size())
     throw std::invalid_argument("ParticleFilter::rebase: one pose per update of the best path is needed");
   failed_ = true;  // until the particles are rebuilt
-  const Clock::time_point t0 = Clock::now();
+  const Stopwatch watch;
   // The corrected past, shared by every particle from now on.
   std::shared_ptr<const TrajectoryNode> past;
   GridMap map(config_.delta_m, memory_.tiles(), memory_.blocks());
@@ -376,7 +370,7 @@ void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
     p.map = std::move(maps[i]);
   }
   ++stats_.rebases;
-  stats_.phases.rebase_s += seconds_since(t0);
+  stats_.phases.rebase_s += watch.seconds();
   failed_ = false;
 }
 
