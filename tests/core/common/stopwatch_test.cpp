@@ -19,14 +19,15 @@ TEST(StopwatchTest, CountsTheSecondsSinceItStarted) {
 }
 
 TEST(StopwatchTest, RestartAndLapStartAgain) {
+  // 100 ms sleeps: the checks below fail only if the thread is held up that long.
   Stopwatch watch;
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const double first = watch.lap();
-  EXPECT_GE(first, 0.02);
+  EXPECT_GE(first, 0.1);
   EXPECT_LT(watch.seconds(), first);  // counted from the lap, not from the start
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   watch.restart();
-  EXPECT_LT(watch.seconds(), 0.02);
+  EXPECT_LT(watch.seconds(), 0.1);
 }
 
 TEST(StopwatchTest, StartedIsTheInstantSecondsCountsFrom) {
