@@ -1,15 +1,16 @@
 // MappingSession: the pipeline (filter + loop closure) with what runs around it in `map` and `live`:
 // the memory budget's messages, the RSS trace, the optional LCM publisher,
-// and the output files (map, trajectory.txt, summary.json).
+// and the output files (map, trajectory.txt, summary.json, whose schema is app/run_summary.h).
 #pragma once
 
-#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "app/run_summary.h"
+#include "core/common/stopwatch.h"
 #include "core/filter/particle_filter.h"
 #include "core/slam_pipeline.h"
 #include "core/slam_config.h"
@@ -64,7 +65,8 @@ class MappingSession {
 
  private:
   void process_scan(const LaserScan& scan, const NodeCounters& counters);
-  nlohmann::json summary_json(const nlohmann::json& source_summary, double wall_s) const;
+  // What summary.json says now (app/run_summary.h).
+  RunSummary run_summary(const nlohmann::json& source_summary, double wall_s) const;
   // Writes the outputs (the map when it can be rendered); throws on a failed write.
   void write_outputs(const std::string& out_dir, const nlohmann::json& source_summary);
   NodeCounters with_rss(NodeCounters counters) const;
@@ -73,7 +75,7 @@ class MappingSession {
   SlamPipeline pipeline_;
   std::unique_ptr<SlamPublisher> publisher_;
   std::string source_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  Stopwatch run_watch_;  // since the session began
   size_t changes_seen_ = 0;
   size_t updates_seen_ = 0;
   std::vector<size_t> rss_trace_;  // RSS at each memory-trace sample
@@ -83,7 +85,7 @@ class MappingSession {
   bool map_written_ = false;
   size_t saves_ = 0;
   bool final_ = false;
-  std::chrono::steady_clock::time_point last_save_ = start_;
+  Stopwatch since_save_;  // since the session began or last saved
   MapImage last_map_;  // the map the last write rendered, for the final publish
 };
 
