@@ -21,6 +21,8 @@ add_library(rbpf_core STATIC
   odometry/odometry_buffer.cpp
   odometry/time_offset_fit.cpp
   odometry/corrected_odometry.cpp
+  backend/closure_search.cpp
+  backend/closure_graph.cpp
   backend/loop_closer.cpp
   backend/path_refinement.cpp
   slam_pipeline.cpp

@@ -2,40 +2,31 @@
 // best particle's path comes back to a place it mapped long ago, adds that as
 // a constraint, and optimises the path as a pose graph; the filter then goes
 // on from the corrected path (ParticleFilter::rebase, driven by SlamPipeline).
+// The design: docs/design/back-end.md, "The loop-closing back-end".
 //
 // Why: in long corridors the particle set collapses to one lineage and the
 // filter's matcher only pulls a pose in from about ±0.1 m, so a robot that
-// comes back to a loop metres off draws the corridor twice
-// (docs/LOOP-CLOSURE.md). Graph-based systems close such loops explicitly
-// (Hess et al. 2016; Karto); this is that step for a particle filter.
+// comes back to a loop metres off draws the corridor twice. Graph-based
+// systems close such loops explicitly (Hess et al. 2016; Karto); this is that
+// step for a particle filter.
 //
-// At an update, when the robot has driven loop_search_every_m since the last
-// search:
-//   candidates  nodes of the path at least loop_min_travel_m of travel back
-//               whose pose lies within the window of the current pose; the
-//               window grows with the travel since the node (the drift that
-//               can have built up), up to loop_max_window_m / loop_max_angle_rad;
-//   reference   the scans of the loop_max_reference_nodes nearest candidates,
-//               in the world, as a CorrelationGrid;
-//   query       the scans of the last loop_query_travel_m (one scan in a
-//               corridor constrains little), in the current node's frame;
-//   search      CorrelativeMatcher over the widest candidate window; accepted
-//               only when it scores >= loop_min_score and no pose more than
-//               loop_exclusion_m away scores within loop_uniqueness_ratio of it;
-//   graph       the path's update poses, edges between consecutive updates
-//               (the filter's relative poses, std chain_sigma_* growing with
-//               the step) and every accepted closure (std loop_sigma_*, Huber
-//               kernel), optimised by PoseGraph; a closure whose error after
-//               optimising is over loop_max_residual σ is dropped as
-//               inconsistent with the others.
+// LoopCloser keeps the bookkeeping; its parts do the work:
+//   when        a search (ClosureSearch) runs at an update when the robot has
+//               driven loop_search_every_m since the last search that had
+//               candidates;
+//   taken       a unique match (ClosureOutcome::kFound) becomes a closure
+//               edge of the graph (ClosureGraph), which is optimised and
+//               pruned of closures over loop_max_residual; a closure whose
+//               own edge is pruned is rejected as inconsistent;
 //   confirmation a closure that would move the current pose by more than
 //               loop_min_correction_* (beyond the filter's own reach) is
-//               taken only when the next search finds the same correction
-//               (within loop_confirm_m / loop_confirm_rad); then both are.
+//               held until the next unique match: taken, with the new one,
+//               when that match makes the same correction of the world
+//               (within loop_confirm_m / loop_confirm_rad), dropped otherwise;
+//   correction  the optimised poses are returned (the map rebuilt) only when
+//               they move the current pose beyond loop_min_correction_*;
 //   at the end  the graph optimised once more, taken when it moves any node
 //               beyond loop_min_correction_* (final_correction).
-// The work of one search is bounded by loop_max_evaluations point lookups
-// and loop_max_reference_nodes.
 //
 // Deterministic: serial, from the path alone.
 #pragma once
@@ -44,11 +35,10 @@
 #include <optional>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "core/common/pose.h"
+#include "core/backend/closure_graph.h"
+#include "core/backend/closure_search.h"
 #include "core/backend/pose_graph.h"
-#include "core/matching/scan_matcher.h"
+#include "core/common/pose.h"
 #include "core/slam_config.h"
 #include "core/trajectory/trajectory_tree.h"
 
@@ -99,8 +89,7 @@ class LoopCloser {
   // when they move any node (not only the current one, which is all that
   // on_update looks at) by more than loop_min_correction_*; nothing
   // otherwise. Why: a closure that corrects the current node by centimetres
-  // can still straighten the middle of the loop it closes by decimetres
-  // (ACES seed 4: 0.375 m; docs/LOOP-CLOSURE.md, section 8).
+  // can still straighten the middle of the loop it closes by decimetres.
   std::optional<std::vector<Pose2>> final_correction(const std::vector<const TrajectoryNode*>& path);
 
   const LoopStats& stats() const { return stats_; }
@@ -112,22 +101,8 @@ class LoopCloser {
   size_t memory_bytes() const;
 
  private:
-  struct Found {
-    int anchor = 0;
-    Pose2 measured;
-    double score = 0.0, second = 0.0;
-    bool unique = false;
-  };
-  std::optional<Found> search(const std::vector<const TrajectoryNode*>& path,
-                              const std::vector<double>& travel);
-  // `found` climbed to the sub-cell optimum of the query on the reference.
-  Pose2 refine(const std::vector<Eigen::Vector2d>& reference, const std::vector<Eigen::Vector2d>& query,
-               const Pose2& found) const;
-  // Optimises the graph of `path` with every accepted edge; returns the poses
-  // or nothing when the newest edge was dropped as inconsistent.
-  std::optional<std::vector<Pose2>> optimise(const std::vector<const TrajectoryNode*>& path);
-  // optimise(), its time counted in stats_ (once per call: optimise recurses).
-  std::optional<std::vector<Pose2>> timed_optimise(const std::vector<const TrajectoryNode*>& path);
+  // ClosureGraph::optimise, its time and runs counted in stats_.
+  ClosureGraph::Result optimise(const std::vector<const TrajectoryNode*>& path);
 
   // A closure whose correction is beyond loop_min_correction_*, waiting for
   // the next search to agree (loop_confirm_*).
@@ -138,9 +113,9 @@ class LoopCloser {
   };
 
   SlamConfig config_;
-  ScanMatcher matcher_;
+  ClosureSearch search_;
+  ClosureGraph graph_;  // accepted closures, node indices = update numbers
   std::optional<Pending> pending_;
-  std::vector<PoseGraphEdge> loop_edges_;  // accepted closures, node indices = update numbers
   std::vector<LoopClosure> closures_;
   size_t published_ = 0;
   double last_search_travel_m_ = 0.0;
