@@ -32,3 +32,4 @@ rbpf_add_test(path_refinement_test SOURCES backend/path_refinement_test.cpp LIBS
 rbpf_add_test(refinement_out_of_memory_test SOURCES backend/refinement_out_of_memory_test.cpp LIBS rbpf_core)
 rbpf_add_test(closure_search_test SOURCES backend/closure_search_test.cpp LIBS rbpf_core)
 rbpf_add_test(closure_graph_test SOURCES backend/closure_graph_test.cpp LIBS rbpf_core)
+rbpf_add_test(loop_closer_test SOURCES backend/loop_closer_test.cpp LIBS rbpf_core)

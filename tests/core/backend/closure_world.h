@@ -83,21 +83,20 @@ class TestPath {
 };
 
 // The true poses of a square loop in the room: from (-2, -2) along +x, +y,
-// -x, -y back to (-2, -2), 0.5 m a step (8 steps a side, 33 poses, 16 m),
-// each heading along its side (the corner poses along the side they start).
-inline std::vector<Pose2> square_loop() {
+// -x, -y back to (-2, -2), 0.5 m a step (8 steps a side), each heading along
+// its side (a corner's pose along the side it starts); `steps` steps (32: once
+// round, 33 poses, 16 m), going round again past 32.
+inline std::vector<Pose2> square_loop(int steps = 32) {
   std::vector<Pose2> poses;
   const double dirs[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
   double x = -2.0, y = -2.0;
-  for (int side = 0; side < 4; ++side) {
-    const double theta = std::atan2(dirs[side][1], dirs[side][0]);
-    for (int k = 0; k < 8; ++k) {
-      poses.push_back({x, y, theta});
-      x += 0.5 * dirs[side][0];
-      y += 0.5 * dirs[side][1];
-    }
+  for (int k = 0; k < steps; ++k) {
+    const int side = (k / 8) % 4;
+    poses.push_back({x, y, std::atan2(dirs[side][1], dirs[side][0])});
+    x += 0.5 * dirs[side][0];
+    y += 0.5 * dirs[side][1];
   }
-  poses.push_back({x, y, poses.back().theta});  // back at the start, heading -y
+  poses.push_back({x, y, poses.back().theta});  // the last step's heading
   return poses;
 }
 
