@@ -8,7 +8,7 @@
 namespace rbpf {
 
 SlamPipeline::SlamPipeline(const SlamConfig& config)
-    : config_(config), filter_(config), loops_(config) {}
+    : config_(config), filter_(config), loops_(config, config, config, config) {}
 
 bool SlamPipeline::process(const LaserScan& scan) {
   corrected_ = false;
