@@ -21,7 +21,7 @@
 
 #include "bot_core/planar_lidar_t.hpp"
 #include "bot_core/pose_t.hpp"
-#include "io/carmen_reader.h"
+#include "io/log/carmen_reader.h"
 #include "lcm/input_decoder.h"
 
 namespace {

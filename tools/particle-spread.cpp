@@ -21,12 +21,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/slam_options.h"
+#include "app/options/slam_options.h"
 #include "core/filter/particle_filter.h"
 #include "core/trajectory/trajectory_tree.h"
-#include "io/carmen_reader.h"
-#include "io/evaluator.h"
-#include "io/relations.h"
+#include "io/log/carmen_reader.h"
+#include "io/eval/evaluator.h"
+#include "io/eval/relations.h"
 
 namespace {
 

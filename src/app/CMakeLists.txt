@@ -1,11 +1,11 @@
 # The `rbpf-slam` command: map, live, eval, simulate.
 add_library(rbpf_app_support STATIC
-  board_profile.cpp
-  byte_size.cpp
-  config_fields.cpp
+  options/board_profile.cpp
+  options/byte_size.cpp
+  options/config_fields.cpp
   progress.cpp
   resource_usage.cpp
-  slam_options.cpp
+  options/slam_options.cpp
   mapping_session.cpp
   run_summary.cpp
 )
@@ -16,15 +16,15 @@ if(TARGET CLI11::CLI11)
 endif()
 # The last place `--board NAME` looks for board/NAME.json: this source tree,
 # for a binary run from its build directory (see find_board_dir()).
-set_source_files_properties(board_profile.cpp PROPERTIES
+set_source_files_properties(options/board_profile.cpp PROPERTIES
   COMPILE_DEFINITIONS RBPF_SOURCE_BOARD_DIR="${PROJECT_SOURCE_DIR}/board")
 
 add_executable(rbpf-slam
-  main.cpp
-  cmd_map.cpp
-  cmd_eval.cpp
-  cmd_simulate.cpp
-  cmd_live.cpp
+  commands/main.cpp
+  commands/cmd_map.cpp
+  commands/cmd_eval.cpp
+  commands/cmd_simulate.cpp
+  commands/cmd_live.cpp
 )
 target_link_libraries(rbpf-slam PRIVATE rbpf_app_support rbpf_core rbpf_io rbpf_sim)
 if(TARGET CLI11::CLI11)

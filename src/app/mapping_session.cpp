@@ -5,7 +5,7 @@
 #include <new>
 #include <stdexcept>
 
-#include "app/config_fields.h"
+#include "app/options/config_fields.h"
 #include "app/resource_usage.h"
 #include "app/run_summary.h"
 #include "io/file_output.h"

@@ -2,7 +2,7 @@
 // which is also the key of a config file and of --set), what it means, the
 // values it may take and the value the "gmapping" preset gives it. The one
 // place a parameter is named outside its options struct: validate(),
-// apply_preset(), the JSON readers and writers (app/config_fields.h), the
+// apply_preset(), the JSON readers and writers (app/options/config_fields.h), the
 // summary's config block and the parameter list of docs/design/parameters.md
 // are all driven by it.
 #pragma once

@@ -2,7 +2,7 @@
 #include "io/trajectory_io.h"
 
 #include "io/file_output.h"
-#include "io/number_table.h"
+#include "io/log/number_table.h"
 
 namespace rbpf {
 

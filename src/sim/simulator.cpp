@@ -56,8 +56,8 @@
 
 #include "core/common/laser_scan.h"
 #include "core/common/pose.h"
-#include "io/carmen_writer.h"
-#include "io/relations.h"
+#include "io/log/carmen_writer.h"
+#include "io/eval/relations.h"
 #include "io/trajectory_io.h"
 #include "sim/rng.h"
 #include "sim/robot.h"

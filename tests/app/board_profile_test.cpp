@@ -1,7 +1,7 @@
 // Board profiles: the shipped board/*.json load and fit their boards, a
 // profile sets what it says in the documented precedence, and every mistake
 // in a profile is an error naming the file and the key.
-#include "app/board_profile.h"
+#include "app/options/board_profile.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "app/byte_size.h"
-#include "app/config_fields.h"
+#include "app/options/byte_size.h"
+#include "app/options/config_fields.h"
 
 namespace fs = std::filesystem;
 using rbpf::BoardProfile;

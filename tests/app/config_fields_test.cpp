@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "app/config_fields.h"
+#include "app/options/config_fields.h"
 #include "core/config_table.h"
 #include "core/slam_config.h"
 

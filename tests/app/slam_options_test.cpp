@@ -1,6 +1,6 @@
 // The command-line filter options: a flag that is given is used or rejected
 // with its name, never ignored; seeds cover uint64 exactly; memory sizes.
-#include "app/slam_options.h"
+#include "app/options/slam_options.h"
 
 #include <limits>
 #include <stdexcept>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/byte_size.h"
+#include "app/options/byte_size.h"
 
 using rbpf::SlamOptions;
 

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "core/slam_pipeline.h"
-#include "io/carmen_reader.h"
-#include "io/evaluator.h"
+#include "io/log/carmen_reader.h"
+#include "io/eval/evaluator.h"
 
 namespace rbpf::test {
 

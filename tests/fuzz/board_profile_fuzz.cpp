@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "app/board_profile.h"
+#include "app/options/board_profile.h"
 #include "core/slam_config.h"
 #include "fuzz_util.h"
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "app/byte_size.h"
+#include "app/options/byte_size.h"
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/common/laser_scan.h"
-#include "io/carmen_parser.h"
+#include "io/log/carmen_parser.h"
 
 namespace rbpf::fuzz {
 

@@ -1,6 +1,6 @@
 // Fuzz target: parse_carmen_line on one line of arbitrary bytes.
 //
-// The contract (src/io/carmen_parser.h): never throws, never crashes; a line
+// The contract (src/io/log/carmen_parser.h): never throws, never crashes; a line
 // it cannot use is Malformed with a message naming the record type; the
 // output it does not fill is left untouched. Checked besides the sanitizers:
 //  - Laser: no message, 1..1000000 ranges, finite timestamp, odometry,
@@ -19,7 +19,7 @@
 
 #include "carmen_compare.h"
 #include "fuzz_util.h"
-#include "io/carmen_parser.h"
+#include "io/log/carmen_parser.h"
 
 namespace {
 

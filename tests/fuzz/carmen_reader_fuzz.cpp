@@ -39,7 +39,7 @@
 
 #include "carmen_compare.h"
 #include "fuzz_util.h"
-#include "io/carmen_reader.h"
+#include "io/log/carmen_reader.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // Fuzz target: a JSON config file (`rbpf-slam map --config FILE`) applied to
 // SlamConfig with apply_config_file, then SlamConfig::validate().
 //
-// The contract (src/app/config_fields.h): bad input throws std::runtime_error
+// The contract (src/app/options/config_fields.h): bad input throws std::runtime_error
 // "SOURCE: ..." naming the file; anything else escaping (a json exception, a
 // crash, a sanitizer report) is a finding. When the file is accepted, the
 // config written back by config_to_json and applied to fresh defaults gives
@@ -13,7 +13,7 @@
 #include <string>
 #include <string_view>
 
-#include "app/config_fields.h"
+#include "app/options/config_fields.h"
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "app/config_fields.h"
+#include "app/options/config_fields.h"
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,5 +1,5 @@
 // parse_carmen_line (FLASER, ROBOTLASER1, ODOM) and the CARMEN writer.
-#include "io/carmen_parser.h"
+#include "io/log/carmen_parser.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/carmen_writer.h"
+#include "io/log/carmen_writer.h"
 
 namespace rbpf {
 namespace {

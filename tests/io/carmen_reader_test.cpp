@@ -1,6 +1,6 @@
 // CarmenReader: scans in order, stats, warnings, strict mode, truncated .gz,
 // and (when present) a full benchmark log.
-#include "io/carmen_reader.h"
+#include "io/log/carmen_reader.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "io/line_source.h"
+#include "io/log/line_source.h"
 #include "io_test_util.h"
 
 namespace rbpf {

@@ -1,6 +1,6 @@
 // evaluate_relations: a tiny example worked out by hand, the matching rules,
 // and the odometry-only baseline of the benchmark datasets (SOURCES.md).
-#include "io/evaluator.h"
+#include "io/eval/evaluator.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "io/carmen_reader.h"
+#include "io/log/carmen_reader.h"
 #include "io_test_util.h"
 
 namespace rbpf {

@@ -1,6 +1,6 @@
 // LineSource: plain and gzip input, terminators, long lines, progress, and
 // truncated / corrupt gzip streams.
-#include "io/line_source.h"
+#include "io/log/line_source.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Trajectory and relations files: exact text, round trips, comments, errors.
-#include "io/relations.h"
+#include "io/eval/relations.h"
 #include "io/trajectory_io.h"
 
 #include <gtest/gtest.h>

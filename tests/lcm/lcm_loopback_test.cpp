@@ -21,7 +21,7 @@
 #include "bot_core/planar_lidar_t.hpp"
 #include "core/slam_config.h"
 #include "bot_core/pose_t.hpp"
-#include "io/carmen_reader.h"
+#include "io/log/carmen_reader.h"
 #include "lcm/input_decoder.h"
 #include "lcm/live_input.h"
 #include "lcm/robot_pose_publisher.h"

@@ -19,8 +19,8 @@
 
 #include "core/common/laser_scan.h"
 #include "core/common/pose.h"
-#include "io/carmen_parser.h"
-#include "io/relations.h"
+#include "io/log/carmen_parser.h"
+#include "io/eval/relations.h"
 #include "io/trajectory_io.h"
 #include "sim/world.h"
 

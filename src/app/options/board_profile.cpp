@@ -1,4 +1,4 @@
-#include "app/board_profile.h"
+#include "app/options/board_profile.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "app/byte_size.h"
-#include "app/config_fields.h"
+#include "app/options/byte_size.h"
+#include "app/options/config_fields.h"
 
 namespace fs = std::filesystem;
 

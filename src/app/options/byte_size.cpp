@@ -1,4 +1,4 @@
-#include "app/byte_size.h"
+#include "app/options/byte_size.h"
 
 #include <cmath>
 #include <cstdlib>

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/commands.h"
-#include "io/evaluator.h"
+#include "app/commands/commands.h"
+#include "io/eval/evaluator.h"
 #include "io/file_output.h"
 
 namespace rbpf {

@@ -1,7 +1,7 @@
 // CarmenReader: LineSource + parse_carmen_line, with bookkeeping.
-#include "io/carmen_reader.h"
+#include "io/log/carmen_reader.h"
 
-#include "io/line_source.h"
+#include "io/log/line_source.h"
 
 namespace rbpf {
 

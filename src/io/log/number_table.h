@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "io/line_source.h"
-#include "io/text_fields.h"
+#include "io/log/line_source.h"
+#include "io/log/text_fields.h"
 
 namespace rbpf::io_detail {
 

@@ -12,9 +12,9 @@
 #include <memory>
 #include <stdexcept>
 
-#include "app/commands.h"
+#include "app/commands/commands.h"
 #include "app/mapping_session.h"
-#include "app/slam_options.h"
+#include "app/options/slam_options.h"
 #include "core/common/laser_scan.h"
 #include "core/common/stopwatch.h"
 #include "core/odometry/corrected_odometry.h"

@@ -1,7 +1,7 @@
 // LineSource on zlib's gz* API: gzread inflates gzip input and passes any
 // other file through unchanged ("transparent" mode), so one code path serves
 // both. Compression is recognised by zlib from the magic bytes 1f 8b.
-#include "io/line_source.h"
+#include "io/log/line_source.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

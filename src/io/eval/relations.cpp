@@ -1,10 +1,10 @@
 // Relations files: "t1 t2 x y z roll pitch yaw" per line. Only the planar
 // part (x, y, yaw) is kept; z, roll and pitch are read (they must be numbers)
 // and written back as 0.
-#include "io/relations.h"
+#include "io/eval/relations.h"
 
 #include "io/file_output.h"
-#include "io/number_table.h"
+#include "io/log/number_table.h"
 
 namespace rbpf {
 

@@ -4,7 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/commands.h"
+#include "app/commands/commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"rbpf-slam: 2D laser SLAM with a Rao-Blackwellized particle filter"};

@@ -1,5 +1,5 @@
 // Relative-pose metric (Kümmerle et al. 2009), see evaluator.h.
-#include "io/evaluator.h"
+#include "io/eval/evaluator.h"
 
 #include <algorithm>
 #include <cmath>

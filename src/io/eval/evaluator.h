@@ -12,7 +12,7 @@
 #include <limits>
 #include <vector>
 
-#include "io/relations.h"
+#include "io/eval/relations.h"
 #include "io/trajectory_io.h"
 
 namespace rbpf {

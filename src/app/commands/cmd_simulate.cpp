@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/commands.h"
-#include "app/slam_options.h"
+#include "app/commands/commands.h"
+#include "app/options/slam_options.h"
 #include "sim/simulator.h"
 
 namespace rbpf {

@@ -1,4 +1,4 @@
-#include "app/config_fields.h"
+#include "app/options/config_fields.h"
 
 #include <cerrno>
 #include <cstring>

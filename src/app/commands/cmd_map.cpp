@@ -6,12 +6,12 @@
 #include <memory>
 #include <thread>
 
-#include "app/commands.h"
+#include "app/commands/commands.h"
 #include "app/mapping_session.h"
 #include "app/progress.h"
-#include "app/slam_options.h"
+#include "app/options/slam_options.h"
 #include "core/common/stopwatch.h"
-#include "io/carmen_reader.h"
+#include "io/log/carmen_reader.h"
 
 namespace rbpf {
 namespace {

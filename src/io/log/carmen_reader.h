@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "core/common/laser_scan.h"
-#include "io/carmen_parser.h"
+#include "io/log/carmen_parser.h"
 
 namespace rbpf {
 

@@ -1,6 +1,6 @@
 // CARMEN line formatting with snprintf (needs the "C" numeric locale, the
 // default unless the program calls setlocale), numbers as in the benchmark logs.
-#include "io/carmen_writer.h"
+#include "io/log/carmen_writer.h"
 
 #include <cmath>
 #include <cstdio>

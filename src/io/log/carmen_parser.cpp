@@ -1,13 +1,13 @@
 // CARMEN line parser. Tokens are string_views into the line (no copies, no
 // iostreams); numbers are converted strictly, see text_fields.h.
-#include "io/carmen_parser.h"
+#include "io/log/carmen_parser.h"
 
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "io/text_fields.h"
+#include "io/log/text_fields.h"
 
 namespace rbpf {
 

@@ -1,4 +1,4 @@
-#include "app/slam_options.h"
+#include "app/options/slam_options.h"
 
 #include <cerrno>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "app/board_profile.h"
-#include "app/byte_size.h"
-#include "app/config_fields.h"
+#include "app/options/board_profile.h"
+#include "app/options/byte_size.h"
+#include "app/options/config_fields.h"
 
 namespace rbpf {
 namespace {
