@@ -20,7 +20,9 @@ TEST(ConfigFieldsTest, NamesAreUniqueAndDefaultsInRange) {
   const SlamConfig defaults;
   for (const ConfigField& f : config_fields()) {
     EXPECT_TRUE(names.insert(f.name).second) << f.name << " twice";
-    if (f.range) EXPECT_TRUE(f.range->contains(config_value(f, defaults))) << f.name;
+    if (f.range) {
+      EXPECT_TRUE(f.range->contains(config_value(f, defaults))) << f.name;
+    }
   }
   EXPECT_TRUE(defaults.validate().empty());
 }

@@ -32,10 +32,8 @@ CorrelativeMatcherParams matcher_params(const LoopClosureOptions& c, const Senso
 void add_endpoints(const TrajectoryNode& node, const Pose2& frame, const SensorOptions& sensor, const MapOptions& map,
                    std::vector<Eigen::Vector2d>& out) {
   const ScanPoints points = make_scan_points(*node.scan, sensor, map);
-  const Pose2 laser = between(frame, compose(node.pose, points.laser_offset));
-  const double c = std::cos(laser.theta), s = std::sin(laser.theta);
-  for (const BeamPoint& b : points.hits)
-    out.emplace_back(laser.x + c * b.x - s * b.y, laser.y + s * b.x + c * b.y);
+  const LaserFrame laser(between(frame, compose(node.pose, points.laser_offset)));
+  for (const BeamPoint& b : points.hits) out.emplace_back(laser.endpoint_x(b), laser.endpoint_y(b));
 }
 
 // One point per cell of size `cell_m`, the first in order: the grid and the

@@ -66,9 +66,8 @@ std::vector<Ray> make_rays(const LaserScan& scan, const SensorOptions& config) {
 }
 
 void add_hits(const ScanPoints& points, const Pose2& robot_pose, GridMap* map) {
-  const Pose2 lp = compose(robot_pose, points.laser_offset);
-  const double c = std::cos(lp.theta), s = std::sin(lp.theta);
-  for (const BeamPoint& b : points.hits) map->add_endpoint(lp.x + c * b.x - s * b.y, lp.y + s * b.x + c * b.y);
+  const LaserFrame laser(compose(robot_pose, points.laser_offset));
+  for (const BeamPoint& b : points.hits) map->add_endpoint(laser.endpoint_x(b), laser.endpoint_y(b));
 }
 
 }  // namespace rbpf

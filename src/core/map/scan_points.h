@@ -14,6 +14,7 @@
 // frame, so scoring a pose is one rotation per beam and no trigonometry.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -60,6 +61,17 @@ struct ScanPoints {
 };
 
 ScanPoints make_scan_points(const LaserScan& scan, const SensorOptions& sensor, const MapOptions& map);
+
+// A laser's pose, ready to carry its beams' points from the laser frame into
+// the frame the pose is given in (the world, or another node's frame): the
+// one place that transform is written.
+struct LaserFrame {
+  explicit LaserFrame(const Pose2& laser_pose)
+      : x(laser_pose.x), y(laser_pose.y), c(std::cos(laser_pose.theta)), s(std::sin(laser_pose.theta)) {}
+  double endpoint_x(const BeamPoint& b) const { return x + c * b.x - s * b.y; }
+  double endpoint_y(const BeamPoint& b) const { return y + s * b.x + c * b.y; }
+  double x, y, c, s;
+};
 
 // Records every hit of `points`, seen from `robot_pose`, in `map`.
 void add_hits(const ScanPoints& points, const Pose2& robot_pose, GridMap* map);

@@ -61,11 +61,10 @@ MatchResult TrackingGuard::search(const ScanMatcher& matcher, const GridMap& map
   MatchResult none;
   none.pose = prediction;
   // The scan's endpoints in the robot frame: the search finds the robot's pose.
-  const double c = std::cos(scan.laser_offset.theta), s = std::sin(scan.laser_offset.theta);
+  const LaserFrame laser(scan.laser_offset);
   std::vector<Eigen::Vector2d> query;
   query.reserve(scan.matched.size());
-  for (const BeamPoint& b : scan.matched)
-    query.emplace_back(scan.laser_offset.x + c * b.x - s * b.y, scan.laser_offset.y + s * b.x + c * b.y);
+  for (const BeamPoint& b : scan.matched) query.emplace_back(laser.endpoint_x(b), laser.endpoint_y(b));
 
   CorrelativeMatcherParams params;
   params.resolution_m = resolution_m_;

@@ -191,4 +191,16 @@ TEST(ScanPointsTest, NoReturnsClearFreeSpaceOnlyUpToTheirOwnRange) {
 }
 
 }  // namespace
+TEST(ScanPointsTest, LaserFrameCarriesAPointIntoThePosesFrame) {
+  // A laser at (1, 2) facing +y: its point (1, 0.5) lies 1 m ahead, 0.5 m to
+  // its left, i.e. at (1 - 0.5, 2 + 1) = (0.5, 3).
+  const LaserFrame laser({1.0, 2.0, kPi / 2});
+  const BeamPoint b{1.0, 0.5, 0.0, 0.0};
+  EXPECT_NEAR(0.5, laser.endpoint_x(b), 1e-15);
+  EXPECT_NEAR(3.0, laser.endpoint_y(b), 1e-15);
+  const LaserFrame identity(Pose2{});
+  EXPECT_EQ(1.0, identity.endpoint_x(b));
+  EXPECT_EQ(0.5, identity.endpoint_y(b));
+}
+
 }  // namespace rbpf
