@@ -8,24 +8,9 @@
 
 namespace rbpf {
 
-namespace {
-
-ScanPairingParams pairing_params(const LiveInputOptions& o) {
-  ScanPairingParams p;
-  p.pairing = o.pairing;
-  p.laser_time_offset_s = o.laser_time_offset_s;
-  p.odometry_wait_s = o.odometry_wait_s;
-  p.max_pending = o.max_pending;
-  p.odometry = o.odometry;
-  p.time_offset_fit = o.time_offset_fit;
-  return p;
-}
-
-}  // namespace
-
 LiveInput::LiveInput(const LiveInputOptions& options)
     : options_(options),
-      pairing_(pairing_params(options)),
+      pairing_(options),
       lcm_(std::make_unique<lcm::LCM>(options.lcm_url)) {
   if (!lcm_->good())
     throw std::runtime_error("LCM cannot start on '" +

@@ -33,17 +33,13 @@ class ReceiveBuffer;
 
 namespace rbpf {
 
-struct LiveInputOptions {
+// The transport's options; the pairing's (offset, waits, the odometry
+// buffer, the offset fit) are the base, the only copy of their defaults.
+struct LiveInputOptions : ScanPairingParams {
   std::string lcm_url;                  // "" : $LCM_DEFAULT_URL, else LCM's default
   std::string laser_channel = "LIDAR";  // bot_core.planar_lidar_t
   std::string odometry_channel = "POSE";  // bot_core.pose_t
-  size_t max_pending = 1;               // scans waiting for the filter
   Pose2 laser_offset;                   // laser pose in the robot frame
-  OdometryPairing pairing = OdometryPairing::kInterpolate;
-  double laser_time_offset_s = 0.0;     // a scan's time on the odometry's clock is utime + this
-  double odometry_wait_s = 0.2;         // wall time a scan may wait for odometry after it
-  OdometryBufferParams odometry;
-  TimeOffsetFitParams time_offset_fit;
   // Called with every odometry message the buffer accepts, on the receive
   // thread, outside LiveInput's lock; it must not block (RobotPosePublisher).
   // `restarted`: the odometry's clock jumped and the stream began again here.
