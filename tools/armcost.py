@@ -55,7 +55,7 @@ PHASES = [
      r"scalar_all|window_min|window3|search_cells|lanes_all|window_pair|beam_best_d2|window_neon|search_all"),
     ("matching: endpoints (SIMD builds)", r"endpoints_"),
     ("matching: score sums and climb", r"ScanMatcher::|ClimbScorer|score_exp|gaussian_proposal"),
-    ("loop search and graph", r"CorrelativeMatcher|LoopCloser|PoseGraph|Eigen::"),
+    ("loop search and graph", r"CorrelativeMatcher|ClosureSearch|ClosureGraph|LoopCloser|PoseGraph|Eigen::"),
     ("map update", r"GridMap::|integrate|OccupancyGrid::add_ray|make_scan_points"),
     ("log parsing", r"parse_carmen|Record::|CarmenReader|LineSource|from_chars|strto"),
     ("map output (once)", r"OccupancyGrid::to_image|write_map|png|deflate|crc32|adler"),
