@@ -119,17 +119,9 @@ bool LiveInput::next(LaserScan& scan, double timeout_s) {
 LiveInputStats LiveInput::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   LiveInputStats s = stats_;
-  const ScanPairingStats p = pairing_.stats();
-  s.without_odometry = p.without_odometry;
-  s.older_than_odometry = p.older_than_odometry;
-  s.in_odometry_gap = p.in_odometry_gap;
-  s.odometry_timeout = p.odometry_timeout;
-  s.laser_backwards = p.laser_backwards;
-  s.laser_clock_jumps = p.laser_clock_jumps;
-  s.extrapolated = p.extrapolated;
-  s.dropped = p.dropped;
-  s.odometry = p.odometry;
-  s.time_offset = p.time_offset;
+  const int64_t rejected = s.rejected;  // the transport's, the pairing's among them
+  static_cast<ScanPairingStats&>(s) = pairing_.stats();
+  s.rejected = rejected;
   return s;
 }
 

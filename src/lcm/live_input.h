@@ -46,20 +46,12 @@ struct LiveInputOptions : ScanPairingParams {
   std::function<void(const OdometryMessage&, bool restarted)> on_odometry;
 };
 
-struct LiveInputStats {
+// The pairing's counters (the base) and the transport's. `rejected` counts
+// both: malformed or foreign messages of either channel, and the scans the
+// pairing refused; `dropped`: scans dropped because the filter was busy.
+struct LiveInputStats : ScanPairingStats {
   int64_t laser_messages = 0;     // decoded laser messages
   int64_t odometry_messages = 0;  // decoded odometry messages
-  int64_t rejected = 0;           // malformed or foreign messages, both channels
-  int64_t without_odometry = 0;   // laser before any odometry: not usable
-  int64_t older_than_odometry = 0;  // dropped: before the oldest buffered odometry
-  int64_t in_odometry_gap = 0;      // dropped: between odometry messages over max_gap_s apart
-  int64_t odometry_timeout = 0;     // dropped: no odometry after it within odometry_wait_s
-  int64_t laser_backwards = 0;      // dropped: stamped at or before the previous scan
-  int64_t laser_clock_jumps = 0;    // laser stamps that went back more than clock_jump_s (kept)
-  int64_t extrapolated = 0;         // paired past the newest odometry (within the bound)
-  OdometryBufferStats odometry;     // backwards, gaps and clock jumps of the odometry stream
-  TimeOffsetEstimate time_offset;   // d: laser_time_offset_s + d fits the matches best
-  int64_t dropped = 0;            // scans dropped because the filter was busy
   int64_t out_of_memory = 0;      // messages lost because decoding them ran out of memory
   std::string last_rejection;     // "CHANNEL: reason" of the latest rejected message
 };
