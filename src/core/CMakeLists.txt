@@ -1,6 +1,5 @@
 # The filter and its parts: no I/O, no LCM, no global mutable state.
 add_library(rbpf_core STATIC
-  config_table.cpp
   slam_config.cpp
   filter/motion_model.cpp
   map/grid_map.cpp

@@ -1,4 +1,4 @@
-// The parameter table (core/config_table.h) as the config readers see it:
+// The parameter table (core/slam_config.h) as the config readers see it:
 // names are unique, the defaults are inside their ranges, JSON round-trips,
 // the gmapping preset sets what the table says, and docs/design/parameters.md
 // is the table.
@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "app/options/config_fields.h"
-#include "core/config_table.h"
+#include "core/slam_config.h"
 #include "core/slam_config.h"
 
 namespace rbpf {

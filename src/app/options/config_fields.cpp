@@ -9,7 +9,7 @@
 #include <variant>
 #include <vector>
 
-#include "core/config_table.h"
+#include "core/slam_config.h"
 
 namespace rbpf {
 namespace {
@@ -126,7 +126,7 @@ std::string config_fields_markdown() {
   os << "# Parameters\n\n"
      << "Every parameter of `rbpf-slam map` and `live`, as a config file's key or `--set name=value`\n"
      << "(defaults < `--preset` < config file < `--set` < flags). Generated from the table in\n"
-     << "`src/core/config_table.cpp` (`tests/app/config_fields_test.cpp` fails when this page differs\n"
+     << "`src/core/slam_config.cpp` (`tests/app/config_fields_test.cpp` fails when this page differs\n"
      << "from it; `RBPF_WRITE_DOCS=1` makes that test write it). The defaults live in each module's\n"
      << "options struct; the gmapping column is what `--preset gmapping` sets (blank: left as it is).\n\n"
      << "| name | default | range | gmapping | meaning |\n|---|---|---|---|---|\n";

@@ -1,5 +1,5 @@
 // SlamConfig's parameters read from and written to JSON, by the names of
-// core/config_table.h: a config-file key or a `--set key=value` sets the member
+// core/slam_config.h: a config-file key or a `--set key=value` sets the member
 // it names, so a parameter goes from the command line to its module without
 // being copied on the way.
 #pragma once

@@ -4,7 +4,7 @@
 //
 // The parts' options are bases, not members, so that every parameter has one
 // name: the member's name is the key of the config file and of --set
-// (core/config_table.h). A part takes its own options:
+// (core/slam_config.h). A part takes its own options:
 // ScanMatcher(config) passes the ScanMatcherOptions of a ParticleFilterOptions.
 #pragma once
 
