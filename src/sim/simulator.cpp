@@ -122,6 +122,26 @@ void validate(const SimulatorOptions& o) {
           "odom_phase_s", "must be in [0, 1 / odom_rate_hz) (s)", o.odom_phase_s);
   require(o.duration_s * o.odom_rate_hz <= 1e8, "duration_s * odom_rate_hz", "must be at most 1e8 ODOM lines",
           o.duration_s * o.odom_rate_hz);
+  require(std::isfinite(o.odom_latency_s) && std::abs(o.odom_latency_s) <= 1.0, "odom_latency_s",
+          "must be a number in [-1, 1] (s; > 0: the odometry lags the laser)", o.odom_latency_s);
+  require(non_negative(o.turn_loss_fraction) && o.turn_loss_fraction <= 0.9, "turn_loss_fraction",
+          "must be a number in [0, 0.9]", o.turn_loss_fraction);
+  require(non_negative(o.slip_rate_per_min) && o.slip_rate_per_min <= 60.0, "slip_rate_per_min",
+          "must be a number in [0, 60] (episodes per minute)", o.slip_rate_per_min);
+  require(positive(o.slip_m) && o.slip_m <= 5.0, "slip_m", "must be a number in (0, 5] (m per episode)",
+          o.slip_m);
+  const std::vector<std::string> modes = odometry_mode_names();
+  if (std::find(modes.begin(), modes.end(), o.odometry) == modes.end()) {
+    std::string known;
+    for (const std::string& m : modes) known += (known.empty() ? "" : ", ") + m;
+    throw std::invalid_argument("simulator option odometry: unknown mode '" + o.odometry + "' (known: " + known +
+                                ")");
+  }
+  const Pose2& l = o.laser_offset;
+  require(std::isfinite(l.x) && std::abs(l.x) <= 2.0, "laser_offset x", "must be a number in [-2, 2] (m)", l.x);
+  require(std::isfinite(l.y) && std::abs(l.y) <= 2.0, "laser_offset y", "must be a number in [-2, 2] (m)", l.y);
+  require(std::isfinite(l.theta) && std::abs(l.theta) <= kPi, "laser_offset theta",
+          "must be a number in [-pi, pi] (rad)", l.theta);
 }
 
 // The ODOM stream of SimulatorOptions::odom_rate_hz: line j at
@@ -152,6 +172,16 @@ class OdometryStream {
     }
     last_s_ = t1_s;
   }
+  // Lines at or before t_s, each the pose and velocity `at(time)` gives: the
+  // stream of a run with latency, whose poses are no step's.
+  template <class At>
+  void until(double t_s, const At& at) {
+    while (enabled() && time(next_) <= t_s) {
+      const double t = time(next_++);
+      const auto [pose, velocity] = at(t);
+      write(t, pose, velocity);
+    }
+  }
 
  private:
   double time(size_t j) const { return first_s_ + static_cast<double>(j) / rate_; }
@@ -170,33 +200,74 @@ bool fast_step(const Pose2& d, double dt, double min_rate) {
   return std::abs(d.theta) >= min_rate * dt;
 }
 
-// The run's first fast turn: internal steps [begin, end) (counted from the
-// start of the run) and their total |rotation| R. None: begin == end.
+// A fast turn: internal steps [begin, end) (step i moves truth[i] to
+// truth[i + 1]) and their total |rotation|.
 struct FastTurn {
   size_t begin = 0, end = 0;
   double rotation = 0.0;
 };
 
-// Drives the robot alone (it does not depend on the noise) for up to
-// `total_steps` steps, until the first fast stretch ends.
-FastTurn find_first_fast_turn(const World& world, const SimulatorOptions& o, size_t total_steps,
-                              double dt) {
-  RouteFollower robot(world.route(), o.speed_mps);
-  FastTurn turn;
+// The maximal stretches of fast steps among the first `steps` steps of the
+// true motion, in order.
+std::vector<FastTurn> fast_turns(const std::vector<Pose2>& truth, size_t steps, double dt, double min_rate) {
+  std::vector<FastTurn> turns;
   bool inside = false;
-  for (size_t i = 0; i < total_steps; ++i) {
-    const Pose2 before = robot.pose();
-    robot.step(dt);
-    const Pose2 d = between(before, robot.pose());
-    if (fast_step(d, dt, o.turn_loss_min_rate)) {
-      if (!inside) turn.begin = i, inside = true;
-      turn.rotation += std::abs(d.theta);
-      turn.end = i + 1;
-    } else if (inside) {
-      break;
+  for (size_t i = 0; i < steps; ++i) {
+    const Pose2 d = between(truth[i], truth[i + 1]);
+    if (fast_step(d, dt, min_rate)) {
+      if (!inside) turns.push_back({i, i, 0.0}), inside = true;
+      turns.back().rotation += std::abs(d.theta);
+      turns.back().end = i + 1;
+    } else {
+      inside = false;
     }
   }
-  return turn;
+  return turns;
+}
+
+// The per-step rotation factor k of the turn losses (see the top): 1 except
+// in fast turns.
+std::vector<double> turn_keep_factors(const std::vector<Pose2>& truth, size_t run_steps, double dt,
+                                      const SimulatorOptions& o) {
+  const size_t steps = truth.size() - 1;
+  std::vector<double> keep(steps, 1.0);
+  if (o.turn_loss_deg > 0.0) {  // the run's first fast turn
+    const std::vector<FastTurn> turns = fast_turns(truth, run_steps, dt, o.turn_loss_min_rate);
+    if (!turns.empty()) {
+      const FastTurn& t = turns.front();
+      const double loss = std::min(o.turn_loss_deg * kPi / 180.0, t.rotation);
+      for (size_t i = t.begin; i < t.end; ++i) keep[i] = 1.0 - loss / t.rotation;
+    }
+  }
+  if (o.turn_loss_fraction > 0.0) {  // every fast turn
+    Rng rng(o.seed, 3);
+    for (const FastTurn& t : fast_turns(truth, steps, dt, o.turn_loss_min_rate)) {
+      const double f = o.turn_loss_fraction * rng.uniform();
+      for (size_t i = t.begin; i < t.end; ++i) keep[i] *= 1.0 - f;
+    }
+  }
+  return keep;
+}
+
+// The extra forward motion (m) each step's odometry reports in slip
+// episodes (see the top): 0 outside them.
+std::vector<double> slip_extras(size_t steps, double dt, const SimulatorOptions& o) {
+  std::vector<double> extra(steps, 0.0);
+  if (o.slip_rate_per_min <= 0.0) return extra;
+  Rng rng(o.seed, 4);
+  const double rate_per_s = o.slip_rate_per_min / 60.0;
+  const size_t length = std::max<size_t>(1, static_cast<size_t>(std::lround(kSlipDuration_s / dt)));
+  double t = 0.0;  // s after the first scan
+  for (;;) {
+    t += -std::log(rng.uniform()) / rate_per_s;
+    const double sign = rng.uniform() <= 0.5 ? 1.0 : -1.0;
+    const double first = std::ceil(t / dt - 1e-9);
+    if (!(first < static_cast<double>(steps))) break;
+    const size_t begin = static_cast<size_t>(first);
+    for (size_t i = begin; i < std::min(steps, begin + length); ++i) extra[i] = sign * o.slip_m / length;
+    t = static_cast<double>(begin + length) * dt;  // the next starts after this one ends
+  }
+  return extra;
 }
 
 // The true increment with the systematic errors (see the top), before noise.
@@ -225,11 +296,13 @@ Pose2 noisy_increment(const Pose2& m, const Pose2& d, const SimulatorOptions& o,
   return {m.x + ex, m.y + ey, normalize_angle(m.theta + et)};
 }
 
-LaserScan make_scan(const World& world, const Pose2& truth, const Pose2& odom, double t,
+LaserScan make_scan(const World& world, const Pose2& robot, const Pose2& odom, double t,
                     const SimulatorOptions& o, Rng& rng) {
   LaserScan scan;
   scan.timestamp_s = t;
   scan.odometry = odom;
+  scan.laser_offset = o.laser_offset;
+  const Pose2 truth = compose(robot, o.laser_offset);
   if (o.fov_deg == 180.0) {
     scan.start_angle_rad = -0.5 * kPi;
     // The CARMEN FLASER convention (see carmen_parser.h).
@@ -294,6 +367,8 @@ std::vector<Relation> make_relations(const std::vector<TimedPose>& gt,
 
 }  // namespace
 
+std::vector<std::string> odometry_mode_names() { return {"wheel", "none"}; }
+
 SimulationSummary simulate(const SimulatorOptions& options, const std::string& log_path,
                            const std::string& ground_truth_path,
                            const std::string& relations_path) {
@@ -311,58 +386,90 @@ SimulationSummary simulate(const SimulatorOptions& options, const std::string& l
                                                       1e-9)) + 1;
   const int steps = std::max(1, static_cast<int>(std::lround(kInternalHz / options.scan_rate_hz)));
   const double dt = 1.0 / (options.scan_rate_hz * steps);
+  const size_t run_steps = (scans - 1) * static_cast<size_t>(steps);
 
-  // The first fast turn, only looked for when it is to lose something.
-  const size_t total_steps = (scans - 1) * static_cast<size_t>(steps);
-  FastTurn slip;
-  double slip_keep = 1.0;
-  if (options.turn_loss_deg > 0.0) {
-    slip = find_first_fast_turn(world, options, total_steps, dt);
-    if (slip.end > slip.begin) {
-      const double loss = std::min(options.turn_loss_deg * kPi / 180.0, slip.rotation);
-      slip_keep = 1.0 - loss / slip.rotation;
+  // The motion at every internal step i (time kStartTime + i * dt): the
+  // truth, and the odometry integrated from it. It goes on after the last
+  // scan for the ODOM lines of its interval and for a latency's late poses.
+  const double lead_s = std::max(0.0, -options.odom_latency_s);
+  const size_t total_steps = run_steps + static_cast<size_t>(steps) +
+                             static_cast<size_t>(std::ceil(lead_s / dt)) + 1;
+  std::vector<Pose2> truth, odom;
+  truth.reserve(total_steps + 1);
+  odom.reserve(total_steps + 1);
+  {
+    RouteFollower robot(world.route(), options.speed_mps);
+    truth.push_back(robot.pose());
+    for (size_t i = 0; i < total_steps; ++i) {
+      robot.step(dt);
+      truth.push_back(robot.pose());
     }
   }
+  const bool wheel = options.odometry == "wheel";
+  odom.push_back(truth.front());
+  if (wheel) {
+    const std::vector<double> keep = turn_keep_factors(truth, run_steps, dt, options);
+    const std::vector<double> slip = slip_extras(total_steps, dt, options);
+    Rng odom_rng(options.seed, 1);
+    for (size_t i = 0; i < total_steps; ++i) {
+      const Pose2 d = between(truth[i], truth[i + 1]);
+      Pose2 m = biased_increment(d, options, keep[i]);
+      if (slip[i] != 0.0) m.x += slip[i];
+      odom.push_back(compose(odom.back(), noisy_increment(m, d, options, odom_rng)));
+    }
+  } else {
+    const Pose2 first = odom.front();
+    odom.resize(total_steps + 1, first);
+  }
+  // The odometry written at time t: that of t - latency, at rest before the
+  // start, between steps interpolated; and its velocity.
+  const double latency_s = wheel ? options.odom_latency_s : 0.0;
+  const auto odometry_at = [&](double t) -> std::pair<Pose2, Pose2> {
+    const double u = (t - latency_s - kStartTime) / dt;
+    if (!(u > 0.0)) return {odom.front(), Pose2{}};
+    const size_t i = std::min(static_cast<size_t>(u), total_steps - 1);
+    const Pose2 d = between(odom[i], odom[i + 1]);
+    return {interpolate_pose(odom[i], odom[i + 1], u - static_cast<double>(i)),
+            Pose2{d.x / dt, 0.0, d.theta / dt}};
+  };
 
-  Rng odom_rng(options.seed, 1), laser_rng(options.seed, 2);
-  RouteFollower robot(world.route(), options.speed_mps);
-  size_t step_index = 0;
-  Pose2 odom = robot.pose();
+  Rng laser_rng(options.seed, 2);
   double path_length = 0.0;
   std::vector<TimedPose> gt;
   std::vector<double> path;  // path length at each scan, m
   gt.reserve(scans);
   path.reserve(scans);
   OdometryStream odometry_stream(options, kStartTime, log);
-  odometry_stream.at_rest(kStartTime, odom);
-  // One scan interval of driving: the odometry integrated, its ODOM lines written.
-  const auto drive = [&](double t_from) {
+  if (latency_s == 0.0) odometry_stream.at_rest(kStartTime, odom.front());
+  // The ODOM lines of the scan interval from scan k at t_from (with a
+  // latency, those before each scan are written as it comes).
+  const auto stream_interval = [&](size_t k, double t_from) {
+    if (!odometry_stream.enabled()) return;
+    if (latency_s != 0.0) {
+      if (k + 1 == scans) odometry_stream.until(t_from + steps * dt, odometry_at);
+      return;
+    }
     for (int s = 0; s < steps; ++s) {
-      const Pose2 before = robot.pose(), odom_before = odom;
-      robot.step(dt);
-      const Pose2 d = between(before, robot.pose());
-      path_length += std::hypot(d.x, d.y);
-      const bool slipping = step_index >= slip.begin && step_index < slip.end;
-      const Pose2 m = biased_increment(d, options, slipping ? slip_keep : 1.0);
-      odom = compose(odom, noisy_increment(m, d, options, odom_rng));
-      ++step_index;
-      odometry_stream.step(odom_before, t_from + (s + 1) * dt, odom);
+      const size_t i = k * static_cast<size_t>(steps) + static_cast<size_t>(s);
+      odometry_stream.step(odom[i], t_from + (s + 1) * dt, odom[i + 1]);
     }
   };
   for (size_t k = 0; k < scans; ++k) {
     const double t = kStartTime + static_cast<double>(k) / options.scan_rate_hz;
-    gt.push_back({t, robot.pose()});
+    const size_t i = k * static_cast<size_t>(steps);
+    if (latency_s != 0.0) odometry_stream.until(t, odometry_at);
+    gt.push_back({t, truth[i]});
     path.push_back(path_length);
-    const LaserScan scan = make_scan(world, robot.pose(), odom, t, options, laser_rng);
+    const Pose2 scan_odom = latency_s == 0.0 ? odom[i] : odometry_at(t).first;
+    const LaserScan scan = make_scan(world, truth[i], scan_odom, t, options, laser_rng);
     log << (options.fov_deg == 180.0 ? format_flaser_line(scan) : format_robotlaser1_line(scan, options.no_return_m))
         << '\n';
-    if (k + 1 == scans) {
-      const double driven_m = path_length;
-      if (odometry_stream.enabled()) drive(t);  // odometry after the last scan too
-      path_length = driven_m;
-      break;
+    stream_interval(k, t);  // after the last scan too
+    if (k + 1 == scans) break;
+    for (size_t s = i; s < i + static_cast<size_t>(steps); ++s) {
+      const Pose2 d = between(truth[s], truth[s + 1]);
+      path_length += std::hypot(d.x, d.y);
     }
-    drive(t);
   }
   log.close();
   if (!log) throw std::runtime_error("simulate: failed writing log '" + log_path + "'");

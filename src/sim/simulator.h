@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/common/pose.h"
+
 namespace rbpf {
 
 struct SimulatorOptions {
@@ -52,7 +54,46 @@ struct SimulatorOptions {
   // interval after the last. It changes nothing else in the log.
   double odom_rate_hz = 0.0;
   double odom_phase_s = 0.007;
+
+  // Faults of real odometry (all off by default; see simulator.cpp). None of
+  // them changes the ground truth, the ranges or the odometry noise drawn;
+  // the random ones draw from streams of their own.
+  //
+  // Laser-odometry latency, in [-1, 1] s: every odometry pose written (each
+  // scan's, and each ODOM line's) is the odometry of S seconds before its
+  // time stamp (S > 0: the odometry lags the laser) or -S seconds after it
+  // (S < 0: it runs ahead, as in a log whose odometry runs ~0.1 s ahead of
+  // the laser: S = -0.1). Before the first scan the odometry is at rest;
+  // after the last the robot drives on, so a late pose exists. A run with
+  // latency S is corrected by laser_time_offset_s = S (scan_pairing.h).
+  double odom_latency_s = 0.0;
+  // Under-reported fast turns, every one: each maximal stretch of internal
+  // steps whose true turn rate is >= turn_loss_min_rate reports 1 - f of its
+  // rotation, f drawn per stretch uniformly in (0, turn_loss_fraction],
+  // turn_loss_fraction in [0, 0.9]. With turn_loss_deg the run's first fast
+  // turn loses both (the two factors multiply).
+  double turn_loss_fraction = 0.0;
+  // Slip episodes: at random times (a Poisson process of slip_rate_per_min
+  // episodes per minute of driving, in [0, 60]) the odometry reports, over
+  // kSlipDuration_s, slip_m (in (0, 5] m) of forward motion more (wheels
+  // spinning: motion the robot did not make) or less (motion it made that
+  // the wheels missed), the sign random per episode. Episodes never overlap.
+  double slip_rate_per_min = 0.0;
+  double slip_m = 0.2;
+  // "wheel": the odometry above; "none": every odometry pose written is the
+  // first pose (a robot without wheel odometry), the faults above unused.
+  std::string odometry = "wheel";
+  // The laser's mounting pose in the robot frame (|x|, |y| <= 2 m, |theta| <=
+  // pi): rays are cast from truth ⊕ laser_offset and the laser pose written
+  // is odometry ⊕ laser_offset; the ground truth stays the robot's pose.
+  Pose2 laser_offset;
 };
+
+// Length of one slip episode (SimulatorOptions::slip_rate_per_min).
+constexpr double kSlipDuration_s = 0.5;
+
+// The names SimulatorOptions::odometry accepts.
+std::vector<std::string> odometry_mode_names();
 
 struct SimulationSummary {
   size_t scans = 0;

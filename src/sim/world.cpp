@@ -380,14 +380,77 @@ World make_big_loop() {
   return World("big-loop", p.take(), std::move(route));
 }
 
+// "corridor-rooms": a 72 m straight corridor (2.4 m wide, y 10..12.4, its
+// centre line y = 11.2) with ten 5 m x 4.5 m rooms hung off it, five on each
+// side at irregular spacing, each behind a 1.2 m door. The rooms are alike
+// (the same size, furniture of the same kinds in slightly different places):
+// a filter whose corridor drifts can fit a room in twice, turned. Pillars
+// stand on the corridor walls every few metres at irregular spacing. The
+// route starts at the west end heading east, goes into every room in turn
+// (through the door, around a triangle, back out), turns round at the east
+// end and drives the corridor back to the start without entering a room.
+// Closed: no ray from the route leaves the building.
+World make_corridor_rooms() {
+  constexpr double kSouth = 10.0, kNorth = 12.4, kMid = 11.2, kLength = 72.0;
+  constexpr double kDepth = 4.5, kHalfWidth = 2.5;
+  struct Room {
+    double cx;
+    bool north;
+  };
+  const Room rooms[] = {{7.0, true},   {12.5, false}, {19.5, true},  {26.0, false}, {33.0, true},
+                        {40.5, false}, {46.5, true},  {53.0, false}, {60.5, true},  {66.0, false}};
+  PlanBuilder p(1.2);
+  p.hwall(kSouth, 0, kLength, {12.5, 26.0, 40.5, 53.0, 66.0});
+  p.hwall(kNorth, 0, kLength, {7.0, 19.5, 33.0, 46.5, 60.5});
+  p.vwall(0, kSouth, kNorth);
+  p.vwall(kLength, kSouth, kNorth);
+  for (double x : {2.7, 10.1, 16.4, 23.2, 29.9, 36.1, 43.8, 49.6, 57.3, 63.2, 69.4}) p.column(x, kNorth);
+  for (double x : {4.3, 9.2, 15.8, 21.7, 30.6, 37.4, 44.1, 50.2, 56.5, 62.7, 70.1}) p.column(x, kSouth);
+  std::vector<Point2> route = {{2.0, kMid}};
+  int index = 0;
+  for (const Room& r : rooms) {
+    // Room walls; s = +1 for a room to the north (away from the corridor: +y).
+    const double s = r.north ? 1.0 : -1.0, wall = r.north ? kNorth : kSouth, back = wall + s * kDepth;
+    const double x0 = r.cx - kHalfWidth, x1 = r.cx + kHalfWidth;
+    p.segment(x0, wall, x0, back);
+    p.segment(x1, wall, x1, back);
+    p.segment(x0, back, x1, back);
+    // Furniture, >= 0.75 m clear of the triangle (x cx +- 1, 1.2..2.4 m into
+    // the room): a desk on the back wall, a cabinet on a side wall, a box in
+    // a front corner; where along its wall each stands varies per room.
+    const double shift = 0.3 * ((index * 7) % 5 - 2);  // -0.6 .. 0.6 m
+    const auto box = [&](double xa, double da, double xb, double db) {  // d: depth into the room
+      p.box(std::min(xa, xb), std::min(wall + s * da, wall + s * db), std::max(xa, xb),
+            std::max(wall + s * da, wall + s * db));
+    };
+    box(r.cx - 0.8 + shift, kDepth - 0.6, r.cx + 0.6 + shift, kDepth - 0.1);
+    const double side = index % 2 == 0 ? x1 - 0.5 : x0 + 0.5;
+    box(side, 1.6 + 0.2 * (index % 3), index % 2 == 0 ? x1 - 0.1 : x0 + 0.1, 2.8 + 0.2 * (index % 3));
+    const double corner = index % 3 == 0 ? x0 + 0.2 : x1 - 0.2;
+    box(corner, 0.2, corner + (index % 3 == 0 ? 0.6 : -0.6), 0.7);
+    // The tour: in through the door, around the triangle, back out.
+    const double in = wall + s * 1.2, deep = wall + s * 2.4;
+    route.push_back({r.cx, kMid});
+    route.push_back({r.cx, in});
+    route.push_back({r.cx + s, deep});
+    route.push_back({r.cx - s, deep});
+    route.push_back({r.cx, in});
+    route.push_back({r.cx, kMid});
+    ++index;
+  }
+  route.push_back({kLength - 2.0, kMid});  // the turn at the east end; then back to the start
+  return World("corridor-rooms", p.take(), std::move(route));
+}
+
 }  // namespace
 
-std::vector<std::string> world_names() { return {"office", "corridor-loop", "big-loop"}; }
+std::vector<std::string> world_names() { return {"office", "corridor-loop", "big-loop", "corridor-rooms"}; }
 
 World make_world(const std::string& name) {
   if (name == "office") return make_office();
   if (name == "corridor-loop") return make_corridor_loop();
   if (name == "big-loop") return make_big_loop();
+  if (name == "corridor-rooms") return make_corridor_rooms();
   std::string known;
   for (const std::string& n : world_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("world: unknown world '" + name + "' (known: " + known + ")");

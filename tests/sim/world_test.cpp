@@ -113,12 +113,13 @@ double wall_extent(const World& w) {
 
 // Closed: every ray from anywhere on the route hits a wall, within 30 m in
 // the small worlds (the laser sees a wall in every direction), within the
-// world's extent in big-loop (its corridors are longer than the laser's range).
+// world's extent in big-loop and corridor-rooms (their corridors are longer
+// than the laser's range).
 // Clear: the route keeps at least 0.5 m from every wall (ray-sampled).
 TEST(WorldTest, WorldsAreClosedAndRoutesAreClear) {
   for (const std::string& name : world_names()) {
     const World w = make_world(name);
-    const double range = name == "big-loop" ? wall_extent(w) : 30.0;
+    const double range = name == "big-loop" || name == "corridor-rooms" ? wall_extent(w) : 30.0;
     for (const Point2& p : route_samples(w)) {
       double nearest = kInf, within_30 = 0;
       for (int i = 0; i < 720; ++i) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -18,7 +19,30 @@ struct SimulateArgs {
   SimulatorOptions options;
   std::string out, ground_truth, relations;
   std::optional<std::string> seed;  // parse_seed(); empty: options.seed's default
+  std::optional<std::string> laser_offset;  // "X,Y,THETA"; empty: options.laser_offset's default
 };
+
+// "X,Y,THETA" -> a pose; throws naming the option unless it is three numbers.
+Pose2 parse_laser_offset(const std::string& text) {
+  Pose2 pose;
+  double* fields[] = {&pose.x, &pose.y, &pose.theta};
+  size_t at = 0;
+  for (size_t i = 0; i < 3; ++i) {
+    const size_t end = i < 2 ? text.find(',', at) : text.size();
+    const std::string field = end == std::string::npos ? "" : text.substr(at, end - at);
+    size_t used = 0;
+    bool ok = !field.empty();
+    try {
+      if (ok) *fields[i] = std::stod(field, &used);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (!ok || used != field.size() || (i == 2 && end != text.size()))
+      throw std::runtime_error("--laser-offset: expected X,Y,THETA (three numbers, m, m, rad), got '" + text + "'");
+    at = end + 1;
+  }
+  return pose;
+}
 
 // "dir/name.clf" -> "dir/name" + suffix
 std::string sibling(const std::string& log, const std::string& suffix) {
@@ -56,6 +80,7 @@ void check_distinct(const std::vector<OutputFile>& files) {
 
 void run_simulate(SimulateArgs& a) {
   if (a.seed) a.options.seed = parse_seed(*a.seed, "--seed");
+  if (a.laser_offset) a.options.laser_offset = parse_laser_offset(*a.laser_offset);
   const char* gt_option = a.ground_truth.empty() ? "--ground-truth (by default LOG.gt.txt)" : "--ground-truth";
   const char* rel_option = a.relations.empty() ? "--relations (by default LOG.relations)" : "--relations";
   if (a.ground_truth.empty()) a.ground_truth = sibling(a.out, ".gt.txt");
@@ -121,6 +146,36 @@ void add_simulate_command(CLI::App& app) {
                   "time of the ODOM lines after a whole number of periods from the first scan, in [0, 1 / HZ)")
       ->type_name("S")
       ->capture_default_str();
+  cmd->add_option("--odom-latency", o.odom_latency_s,
+                  "every odometry pose written (each scan's, each ODOM line's) is that of S seconds "
+                  "before its time stamp, -1 to 1 (> 0: the odometry lags the laser, < 0: it runs ahead; "
+                  "corrected by laser_time_offset_s = S)")
+      ->type_name("S")
+      ->capture_default_str();
+  cmd->add_option("--turn-loss-fraction", o.turn_loss_fraction,
+                  "every turn at --turn-loss-min-rate or faster loses a random fraction of its rotation, "
+                  "drawn per turn in (0, F], F 0 to 0.9 (e.g. 0.3)")
+      ->type_name("F")
+      ->capture_default_str();
+  cmd->add_option("--slip-rate", o.slip_rate_per_min,
+                  "wheel slip episodes per minute, 0 to 60: each reports --slip-m of forward motion more or "
+                  "less (random sign) than driven, over 0.5 s")
+      ->type_name("PER_MIN")
+      ->capture_default_str();
+  cmd->add_option("--slip-m", o.slip_m, "metres of motion one slip episode adds or misses, (0, 5]")
+      ->type_name("M")
+      ->capture_default_str();
+  std::string modes;
+  for (const std::string& m : odometry_mode_names()) modes += (modes.empty() ? "" : ", ") + m;
+  cmd->add_option("--odom", o.odometry,
+                  "odometry: " + modes + " (none: every odometry pose written is the first pose)")
+      ->type_name("MODE")
+      ->capture_default_str();
+  cmd->add_option("--laser-offset", args->laser_offset,
+                  "the laser's mounting pose in the robot frame, X,Y,THETA (m, m, rad; |X|, |Y| <= 2), "
+                  "written into the laser poses; the ground truth stays the robot's pose")
+      ->type_name("X,Y,THETA")
+      ->default_str("0,0,0");
   cmd->callback([args] { run_simulate(*args); });
 }
 
