@@ -33,6 +33,14 @@
 // office, the turn into the south room at ~12 s; in big-loop, the ring's
 // first corner at ~132 s).
 //
+// The faults of SimulatorOptions act on the same increments: every fast
+// turn's k is further multiplied by 1 - f (f drawn per turn from the seed's
+// stream 3), a slip episode adds +-slip_m / n to the forward (x) component
+// of each of its n steps' increments (the episodes drawn from stream 4), so
+// the odometry noise (stream 1) and the ranges (stream 2) are the same draws
+// with or without them. The whole motion is integrated first; latency then
+// reads the odometry at (stamp - latency) between the steps.
+//
 // In a closed loop a uniform scale error cancels (the odometry's loop is the
 // true one, scaled), and the scan matcher corrects heading wherever it sees a
 // wall, so neither error by itself leaves a mapped loop open. In big-loop the

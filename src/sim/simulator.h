@@ -73,8 +73,9 @@ struct SimulatorOptions {
   // turn_loss_fraction in [0, 0.9]. With turn_loss_deg the run's first fast
   // turn loses both (the two factors multiply).
   double turn_loss_fraction = 0.0;
-  // Slip episodes: at random times (a Poisson process of slip_rate_per_min
-  // episodes per minute of driving, in [0, 60]) the odometry reports, over
+  // Slip episodes: at random times (the gap before each, from the end of the
+  // one before, exponential of mean 60 / slip_rate_per_min s; the rate in
+  // [0, 60] per minute, 0: none) the odometry reports, over
   // kSlipDuration_s, slip_m (in (0, 5] m) of forward motion more (wheels
   // spinning: motion the robot did not make) or less (motion it made that
   // the wheels missed), the sign random per episode. Episodes never overlap.
