@@ -239,7 +239,9 @@ TEST_F(FaultsTest, SlipsAppearAtTheirRateAndSize) {
     // opposite signs (nothing in all, counted as two).
     const double n = std::round(std::abs(e.forward_m) / o.slip_m);
     EXPECT_LE(std::abs(e.forward_m), std::max(n, 1.0) * o.slip_m + 1e-4);
-    if (e.turned < 0.02) EXPECT_NEAR(std::abs(e.forward_m), n * o.slip_m, 2e-3) << "a straight episode";
+    if (e.turned < 0.02) {
+      EXPECT_NEAR(std::abs(e.forward_m), n * o.slip_m, 2e-3) << "a straight episode";
+    }
     count += n == 0.0 ? 2 : static_cast<size_t>(n);
     (e.forward_m > 0 ? forward : backward) += 1;
   }
