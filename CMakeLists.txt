@@ -38,8 +38,14 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # by default, even with -std=c++17, which changes the last bit. Off, every
 # build (x86, armhf, aarch64, SIMD or scalar) rounds the same way.
 add_compile_options(-ffp-contract=off)
-if(NOT RBPF_OPENMP)
-  add_compile_options(-Wno-unknown-pragmas)  # the serial build ignores `omp` pragmas
+# The compile options of the code with `omp` pragmas (rbpf_core, and the test
+# of parallel_for.h): OpenMP's, or none and no warning for the pragmas the
+# serial build ignores. Only there: everything else compiles the same in the
+# OpenMP and the serial build, so the compiler cache serves one from the other.
+if(RBPF_OPENMP)
+  separate_arguments(RBPF_OPENMP_COMPILE_OPTIONS UNIX_COMMAND "${OpenMP_CXX_FLAGS}")
+else()
+  set(RBPF_OPENMP_COMPILE_OPTIONS -Wno-unknown-pragmas)
 endif()
 
 # Header-only vocabulary shared by every layer: poses, scans, map images.
@@ -58,15 +64,23 @@ if(RBPF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  # rbpf_add_test(NAME SOURCES... LIBS ...): one gtest executable per unit.
+  # rbpf_add_test(NAME SOURCES... LIBS ... LABELS ...): a gtest executable, one
+  # per test folder (and one per unit that replaces the global operator new:
+  # tests/core/failing_new.h). The tests find the source tree through the
+  # environment variable RBPF_SOURCE_DIR, not a compile definition: an
+  # absolute path in the compile command would keep the compiler cache from
+  # serving another clone. Tests are listed when ctest first runs them
+  # (PRE_TEST), not at build time, where a cross build would start every
+  # test binary under its emulator.
   function(rbpf_add_test name)
     cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
     add_executable(${name} ${T_SOURCES})
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-    target_compile_definitions(${name} PRIVATE
-      RBPF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      RBPF_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+    set(properties ENVIRONMENT "RBPF_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    if(T_LABELS)
+      list(APPEND properties LABELS "${T_LABELS}")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
   endfunction()
   add_subdirectory(tests/core)
   add_subdirectory(tests/io)

@@ -45,7 +45,7 @@ if(RBPF_DEB_ARCH)
   set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE ${RBPF_DEB_ARCH})
 endif()
 # Written out rather than by dpkg-shlibdeps, which needs the target's libraries
-# registered with dpkg (they are not: see tools/sysroot.sh). The versions are
+# registered with dpkg (they are not: see tools/ci/sysroot.sh). The versions are
 # Debian 12's, the release the cross compilers and the sysroot come from; the
 # binary needs GLIBC_2.35 and GLIBCXX_3.4.29 symbols at most.
 set(_rbpf_depends "libc6 (>= 2.35), libgcc-s1, libstdc++6 (>= 11), zlib1g (>= 1:1.2.3.4), liblcm1 (>= 1.3.1)")

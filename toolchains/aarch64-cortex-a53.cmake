@@ -1,5 +1,5 @@
 # Raspberry Pi 3 (4 x Cortex-A53) and 4 (4 x Cortex-A72), 64-bit Debian arm64:
-#   cmake --preset aarch64    (after tools/sysroot.sh arm64; see docs/BOARDS.md)
+#   cmake --preset aarch64    (after tools/ci/sysroot.sh arm64; see docs/BOARDS.md)
 # cortex-a53 code runs on both boards; -DRBPF_TARGET_CPU=cortex-a72 tunes for
 # the Pi 4 only.
 set(CMAKE_SYSTEM_PROCESSOR aarch64)

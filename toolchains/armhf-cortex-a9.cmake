@@ -1,5 +1,5 @@
 # Odroid X2 (Samsung Exynos 4412: 4 x Cortex-A9 with NEON, VFPv3), Debian armhf:
-#   cmake --preset armhf      (after tools/sysroot.sh armhf; see docs/BOARDS.md)
+#   cmake --preset armhf      (after tools/ci/sysroot.sh armhf; see docs/BOARDS.md)
 # The hard-float ABI is Debian armhf's; NEON is the Odroid's (Debian's armhf
 # baseline is VFPv3-D16 without NEON, so this build needs a NEON board).
 # Override with -DRBPF_TARGET_CPU=cortex-a7 (or -a15) for other boards.

@@ -12,7 +12,7 @@
 #                   qemu-x86_64 -cpu Conroe,+movbe (Core 2's ISA plus MOVBE:
 #                   Bonnell's instruction set). qemu-user runs newer
 #                   instructions too, so neither way proves the binary is
-#                   Bonnell-only; tools/cross-test.sh atom checks that by
+#                   Bonnell-only; tools/ci/cross-test.sh atom checks that by
 #                   disassembly.
 #   none            always natively
 #   <qemu model>    always under qemu-x86_64 -cpu <model>, e.g. Conroe,+movbe

@@ -2,14 +2,14 @@
 # sets RBPF_TRIPLET (arm-linux-gnueabihf), RBPF_DEB_ARCH (armhf), RBPF_QEMU
 # (qemu-arm), RBPF_ARCH_FLAGS and the cache defaults RBPF_TARGET_CPU and
 # RBPF_QEMU_CPU. Needs: apt-get install g++-<triplet> qemu-user, and the
-# sysroot from `tools/sysroot.sh <deb-arch>` (tools/cross-test.sh does both).
+# sysroot from `tools/ci/sysroot.sh <deb-arch>` (tools/ci/cross-test.sh does both).
 #
 # Where each part of the target comes from:
 #   C/C++ runtime, libgomp   the cross compiler's own /usr/<triplet> (Debian's
 #                            *-cross packages), so no CMAKE_SYSROOT is set: the
 #                            compiler already knows its libc.
 #   zlib, LCM, glib          RBPF_SYSROOT, the target's .debs unpacked by
-#                            tools/sysroot.sh (never dpkg-installed: a second
+#                            tools/ci/sysroot.sh (never dpkg-installed: a second
 #                            libc under multiarch on the host is asking for it).
 #   Eigen, CLI11, nlohmann   the host's header-only packages; they hold no
 #                            target code. Their config directories are named
@@ -27,9 +27,9 @@ set(CMAKE_CXX_FLAGS_INIT "${RBPF_ARCH_FLAGS}")
 # file too, from their own source directory.
 get_filename_component(_rbpf_source_dir "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
 set(RBPF_SYSROOT "${_rbpf_source_dir}/build-sysroot/${RBPF_DEB_ARCH}"
-    CACHE PATH "Target libraries unpacked by tools/sysroot.sh ${RBPF_DEB_ARCH}")
+    CACHE PATH "Target libraries unpacked by tools/ci/sysroot.sh ${RBPF_DEB_ARCH}")
 if(NOT EXISTS "${RBPF_SYSROOT}/usr/include/zlib.h")
-  message(FATAL_ERROR "no target sysroot at ${RBPF_SYSROOT}: run tools/sysroot.sh ${RBPF_DEB_ARCH} "
+  message(FATAL_ERROR "no target sysroot at ${RBPF_SYSROOT}: run tools/ci/sysroot.sh ${RBPF_DEB_ARCH} "
                       "(or set RBPF_SYSROOT)")
 endif()
 list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES RBPF_SYSROOT RBPF_TARGET_CPU RBPF_QEMU_CPU)

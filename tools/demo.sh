@@ -3,7 +3,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
-tools/build.sh
+# Only the command it runs (not the tests, which tools/test.sh builds).
+cmake --preset default > /dev/null
+cmake --build --preset default --target rbpf-slam -j "$(nproc)"
 out=${1:-out/demo}
 bin=build/src/app/rbpf-slam
 "$bin" simulate --out "$out/office.clf"

@@ -2,7 +2,7 @@
 # Creates the tools' Python virtual environment at .venv (gitignored) and
 # installs tools/requirements.txt into it. Safe to run again: an existing
 # .venv is reused and pip only installs what is missing or at another version.
-# Usage: tools/setup-venv.sh            then: .venv/bin/python tools/benchmark.py ...
+# Usage: tools/setup-venv.sh            then: .venv/bin/python tools/docs/benchmark.py ...
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PYTHON="${PYTHON:-python3}"

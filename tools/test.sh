@@ -11,7 +11,7 @@
 #     suite, both without the benchmark logs, and the aarch64 (Raspberry Pi)
 #     build; each packaged .deb maps a short simulated run; and, with the
 #     logs, Intel in full by the armhf build under qemu against the host
-#     (tools/cross-arch.sh: within 0.001 m). About 28 minutes on 2 cores;
+#     (tools/ci/cross-arch.sh: within 0.001 m). About 28 minutes on 2 cores;
 #     RBPF_SKIP_CROSS=1 leaves this step out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,21 +19,21 @@ tools/install-deps.sh
 tools/setup-venv.sh  # the LCM monitor's Python (lcm, numpy, matplotlib) for the e2e test
 jobs=$(nproc)
 
-tools/build.sh
+tools/ci/build.sh
 ctest --preset default -j "$jobs" --timeout 1500
 
 cmake --preset serial > /dev/null
 cmake --build --preset serial -j "$jobs"
 ctest --preset serial -j "$jobs" --timeout 600 -LE dataset
-tools/check-determinism.sh build/src/app/rbpf-slam build-serial/src/app/rbpf-slam
+tools/ci/check-determinism.sh build/src/app/rbpf-slam build-serial/src/app/rbpf-slam
 
 cmake --preset asan > /dev/null
 cmake --build --preset asan -j "$jobs"
 ctest --preset asan -j "$jobs" --timeout 900 -LE dataset
 
 if [ "${RBPF_SKIP_CROSS:-0}" != 1 ]; then
-  tools/cross-test.sh armhf
-  tools/cross-arch.sh
-  tools/cross-test.sh aarch64 --build-only
-  tools/cross-test.sh atom
+  tools/ci/cross-test.sh armhf
+  tools/ci/cross-arch.sh
+  tools/ci/cross-test.sh aarch64 --build-only
+  tools/ci/cross-test.sh atom
 fi

@@ -26,8 +26,12 @@ add_library(rbpf_core STATIC
   slam_pipeline.cpp
 )
 target_link_libraries(rbpf_core PUBLIC rbpf_types)
+# OpenMP privately: what links rbpf_core links the runtime but compiles
+# without -fopenmp (RBPF_OPENMP_COMPILE_OPTIONS in the top CMakeLists).
 if(RBPF_OPENMP)
-  target_link_libraries(rbpf_core PUBLIC OpenMP::OpenMP_CXX)
+  target_link_libraries(rbpf_core PRIVATE OpenMP::OpenMP_CXX)
+else()
+  target_compile_options(rbpf_core PRIVATE ${RBPF_OPENMP_COMPILE_OPTIONS})
 endif()
 # RBPF_SIMD=OFF: the scan matcher's beam search takes the scalar path (beam_score.h).
 set_source_files_properties(matching/beam_score.cpp matching/beam_score_f32.cpp PROPERTIES

@@ -47,7 +47,7 @@ target_include_directories(rbpf_lcmtypes SYSTEM INTERFACE ${gen}/cpp)
 target_link_libraries(rbpf_lcmtypes INTERFACE rbpf::lcm)
 add_dependencies(rbpf_lcmtypes rbpf_lcmtypes_cpp)
 
-# Python types for tools/rbpf-monitor and the tests (the monitor can also
+# Python types for tools/user/rbpf-monitor and the tests (the monitor can also
 # generate its own).
 add_custom_command(OUTPUT ${gen}/python/rbpf_lcm/__init__.py ${gen}/python/bot_core/__init__.py
   COMMAND ${LCM_GEN} --python --ppath ${gen}/python ${RBPF_LCM_TYPES}

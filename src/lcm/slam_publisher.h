@@ -1,5 +1,5 @@
 // SlamPublisher: streams what the filter knows over LCM, so a laptop can
-// watch the map grow (tools/rbpf-monitor).
+// watch the map grow (tools/user/rbpf-monitor).
 //
 // Channels (prefix PublishOptions::channel_prefix, "RBPF_" by default):
 //   POSE       rbpf_lcm.pose_estimate_t   after every filter update

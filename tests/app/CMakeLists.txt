@@ -1,6 +1,5 @@
-# Unit tests of the command's support code: board profiles (board/*.json).
-rbpf_add_test(board_profile_test SOURCES board_profile_test.cpp LIBS rbpf_app_support)
-# The filter options of `map` and `live` (slam_options.h, byte_size.h).
-rbpf_add_test(slam_options_test SOURCES slam_options_test.cpp LIBS rbpf_app_support)
+# Unit tests of the command's support code: board profiles (board/*.json) and
+# the filter options of `map` and `live` (slam_options.h, byte_size.h).
+rbpf_add_test(app_test SOURCES board_profile_test.cpp slam_options_test.cpp LIBS rbpf_app_support)
 # MappingSession when the filter runs out of memory (tests/core/failing_new.h).
 rbpf_add_test(mapping_session_test SOURCES mapping_session_test.cpp LIBS rbpf_app_support ZLIB::ZLIB)

@@ -14,6 +14,7 @@
 
 #include "app/byte_size.h"
 #include "app/config_fields.h"
+#include "../source_dir.h"
 
 namespace fs = std::filesystem;
 using rbpf::BoardProfile;
@@ -21,7 +22,7 @@ using rbpf::SlamConfig;
 
 namespace {
 
-const std::string kBoardDir = std::string(RBPF_SOURCE_DIR) + "/board";
+std::string board_dir() { return rbpf::test::source_dir() + "/board"; }
 
 // A scratch directory with profile files written by the test.
 class BoardDir : public ::testing::Test {
@@ -63,11 +64,11 @@ class BoardDir : public ::testing::Test {
 };
 
 TEST(BoardProfile, ShippedProfilesLoadAndFitTheirBoards) {
-  const auto names = rbpf::list_boards(kBoardDir);
+  const auto names = rbpf::list_boards(board_dir());
   ASSERT_EQ(names, (std::vector<std::string>{"eeepc-1015", "odroid-x2", "raspberry-pi-4"}));
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
-    const BoardProfile b = rbpf::load_board_profile(name, kBoardDir);
+    const BoardProfile b = rbpf::load_board_profile(name, board_dir());
     EXPECT_EQ(b.name, name);
     EXPECT_FALSE(b.description.empty());
     EXPECT_LT(b.memory_budget_bytes, b.ram_bytes);  // room left for the OS
@@ -80,7 +81,7 @@ TEST(BoardProfile, ShippedProfilesLoadAndFitTheirBoards) {
 }
 
 TEST(BoardProfile, OdroidX2IsFourCoresTwoGigabytes) {
-  const BoardProfile b = rbpf::load_board_profile("odroid-x2", kBoardDir);
+  const BoardProfile b = rbpf::load_board_profile("odroid-x2", board_dir());
   EXPECT_EQ(b.arch, "armhf");
   EXPECT_EQ(b.cores, 4);
   EXPECT_EQ(b.threads, 4);
@@ -90,7 +91,7 @@ TEST(BoardProfile, OdroidX2IsFourCoresTwoGigabytes) {
 }
 
 TEST(BoardProfile, EeePcUsesItsPhysicalCoresNotItsHyperThreads) {
-  const BoardProfile b = rbpf::load_board_profile("eeepc-1015", kBoardDir);
+  const BoardProfile b = rbpf::load_board_profile("eeepc-1015", board_dir());
   EXPECT_EQ(b.cores, 2);
   EXPECT_EQ(b.hardware_threads, 4);
   EXPECT_EQ(b.threads, 2);
@@ -200,7 +201,7 @@ TEST_F(BoardDir, BoardDirectoryComesFromTheEnvironmentFirst) {
   EXPECT_EQ(candidates[0], dir_.string());
   EXPECT_NE(candidates[1].find("share/rbpf-slam/board"), std::string::npos) << candidates[1];
   // Without the variable a binary in a build tree finds the source's board/.
-  EXPECT_EQ(rbpf::find_board_dir(), kBoardDir);
+  EXPECT_EQ(rbpf::find_board_dir(), board_dir());
 }
 
 // Found by the fuzz targets (tests/fuzz/regressions/): a JSON number too large

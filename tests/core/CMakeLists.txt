@@ -1,32 +1,37 @@
-# Unit tests of the filter core: one executable per unit, each built from tiny
-# hand-made inputs whose expected answers are worked out in the comments.
+# Unit tests of the filter core, each built from tiny hand-made inputs whose
+# expected answers are worked out in the comments: one executable for the
+# folder, and one for each unit that replaces the global operator new
+# (failing_new.h, to be included by one source file of an executable).
 # The folders mirror src/core; the helpers the folders share (room_world.h,
 # failing_new.h) sit here.
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
-rbpf_add_test(pose_test SOURCES common/pose_test.cpp LIBS rbpf_core)
-rbpf_add_test(random_stream_test SOURCES common/random_stream_test.cpp LIBS rbpf_core)
-rbpf_add_test(motion_model_test SOURCES filter/motion_model_test.cpp LIBS rbpf_core)
-rbpf_add_test(grid_map_test SOURCES map/grid_map_test.cpp LIBS rbpf_core)
-rbpf_add_test(scan_points_test SOURCES map/scan_points_test.cpp LIBS rbpf_core)
-rbpf_add_test(scan_matcher_test SOURCES matching/scan_matcher_test.cpp LIBS rbpf_core)
-rbpf_add_test(beam_score_test SOURCES matching/beam_score_test.cpp LIBS rbpf_core)
-rbpf_add_test(beam_score_f32_test SOURCES matching/beam_score_f32_test.cpp LIBS rbpf_core)
-target_compile_definitions(beam_score_f32_test PRIVATE RBPF_SIMD=$<BOOL:${RBPF_SIMD}>)
-target_compile_definitions(beam_score_test PRIVATE RBPF_SIMD=$<BOOL:${RBPF_SIMD}>)
-rbpf_add_test(resampler_test SOURCES filter/resampler_test.cpp LIBS rbpf_core)
-rbpf_add_test(trajectory_tree_test SOURCES trajectory/trajectory_tree_test.cpp LIBS rbpf_core)
-rbpf_add_test(occupancy_grid_test SOURCES map/occupancy_grid_test.cpp LIBS rbpf_core)
-rbpf_add_test(slam_config_test SOURCES slam_config_test.cpp LIBS rbpf_core)
-rbpf_add_test(particle_filter_test SOURCES filter/particle_filter_test.cpp LIBS rbpf_core)
-rbpf_add_test(particle_budget_test SOURCES filter/particle_budget_test.cpp LIBS rbpf_core)
-rbpf_add_test(filter_limits_test SOURCES filter/filter_limits_test.cpp LIBS rbpf_core)
-rbpf_add_test(parallel_for_test SOURCES common/parallel_for_test.cpp LIBS rbpf_core)
+rbpf_add_test(core_test LIBS rbpf_core SOURCES
+  common/pose_test.cpp
+  common/random_stream_test.cpp
+  common/parallel_for_test.cpp
+  filter/motion_model_test.cpp
+  filter/resampler_test.cpp
+  filter/particle_filter_test.cpp
+  filter/particle_budget_test.cpp
+  filter/filter_limits_test.cpp
+  map/grid_map_test.cpp
+  map/scan_points_test.cpp
+  map/occupancy_grid_test.cpp
+  matching/scan_matcher_test.cpp
+  matching/beam_score_test.cpp
+  matching/beam_score_f32_test.cpp
+  matching/correlative_matcher_test.cpp
+  matching/tracking_guard_test.cpp
+  trajectory/trajectory_tree_test.cpp
+  backend/pose_graph_test.cpp
+  backend/path_refinement_test.cpp
+  odometry/odometry_buffer_test.cpp
+  odometry/time_offset_fit_test.cpp
+  odometry/corrected_odometry_test.cpp
+  slam_config_test.cpp
+)
+set_source_files_properties(common/parallel_for_test.cpp PROPERTIES COMPILE_OPTIONS "${RBPF_OPENMP_COMPILE_OPTIONS}")
+set_source_files_properties(matching/beam_score_test.cpp matching/beam_score_f32_test.cpp PROPERTIES
+  COMPILE_DEFINITIONS "RBPF_SIMD=$<BOOL:${RBPF_SIMD}>")
 rbpf_add_test(filter_out_of_memory_test SOURCES filter/filter_out_of_memory_test.cpp LIBS rbpf_core)
-rbpf_add_test(pose_graph_test SOURCES backend/pose_graph_test.cpp LIBS rbpf_core)
-rbpf_add_test(correlative_matcher_test SOURCES matching/correlative_matcher_test.cpp LIBS rbpf_core)
-rbpf_add_test(tracking_guard_test SOURCES matching/tracking_guard_test.cpp LIBS rbpf_core)
-rbpf_add_test(odometry_buffer_test SOURCES odometry/odometry_buffer_test.cpp LIBS rbpf_core)
-rbpf_add_test(time_offset_fit_test SOURCES odometry/time_offset_fit_test.cpp LIBS rbpf_core)
-rbpf_add_test(corrected_odometry_test SOURCES odometry/corrected_odometry_test.cpp LIBS rbpf_core)
-rbpf_add_test(path_refinement_test SOURCES backend/path_refinement_test.cpp LIBS rbpf_core)
 rbpf_add_test(refinement_out_of_memory_test SOURCES backend/refinement_out_of_memory_test.cpp LIBS rbpf_core)

@@ -1,9 +1,8 @@
-# End-to-end tests: the whole pipeline on the simulated world, on the benchmark
-# logs (skipped when absent), and the command line itself.
-rbpf_add_test(sim_mapping_test SOURCES sim_mapping_test.cpp LIBS rbpf_core rbpf_io rbpf_sim ZLIB::ZLIB
-              LABELS e2e)
-rbpf_add_test(loop_closure_test SOURCES loop_closure_test.cpp LIBS rbpf_core rbpf_io rbpf_sim ZLIB::ZLIB
-              LABELS e2e)
+# End-to-end tests: the whole pipeline on the simulated world (one
+# executable), on the benchmark logs (skipped when absent), and the command
+# line itself.
+rbpf_add_test(e2e_test SOURCES sim_mapping_test.cpp loop_closure_test.cpp
+              LIBS rbpf_core rbpf_io rbpf_sim ZLIB::ZLIB LABELS e2e)
 rbpf_add_test(dataset_accuracy_test SOURCES dataset_accuracy_test.cpp LIBS rbpf_core rbpf_io ZLIB::ZLIB
               LABELS dataset)
 
@@ -41,26 +40,26 @@ add_test(NAME particle_spread_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/particle_spread_test.sh ${cli_binary} ${spread_binary})
 set_tests_properties(particle_spread_test PROPERTIES LABELS e2e)
 add_test(NAME loop_errors_test
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loop_errors_test.sh ${PROJECT_SOURCE_DIR}/tools/loop-errors.py)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loop_errors_test.sh ${PROJECT_SOURCE_DIR}/tools/research/loop-errors.py)
 set_tests_properties(loop_errors_test PROPERTIES LABELS e2e)
 add_test(NAME results_test
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results_test.sh ${cli_binary} ${PROJECT_SOURCE_DIR}/tools/results.py)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results_test.sh ${cli_binary} ${PROJECT_SOURCE_DIR}/tools/docs/results.py)
 set_tests_properties(results_test PROPERTIES LABELS e2e)
 
-# The LCM bridge end to end: publisher -> monitor (tools/rbpf-monitor, on the
+# The LCM bridge end to end: publisher -> monitor (tools/user/rbpf-monitor, on the
 # host's Python even for a cross build), and an LCM log replayed into `live`.
 set(RBPF_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
     "Python with lcm, numpy and matplotlib (tools/setup-venv.sh)")
 add_test(NAME lcm_e2e_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_e2e_test.sh ${cli_binary} ${carmen2lcm_binary}
-                 ${RBPF_PYTHON} ${PROJECT_SOURCE_DIR}/tools/rbpf-monitor)
+                 ${RBPF_PYTHON} ${PROJECT_SOURCE_DIR}/tools/user/rbpf-monitor)
 set_tests_properties(lcm_e2e_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME odometry_stream_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/odometry_stream_test.sh ${cli_binary} ${carmen2lcm_binary}
                  ${RBPF_PYTHON})
 set_tests_properties(odometry_stream_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
-# tools/bag2carmen (host Python on the rosbags package): bags that rosbags
+# tools/user/bag2carmen (host Python on the rosbags package): bags that rosbags
 # itself writes from the simulated office convert and map like the CARMEN log
 # (and one through LCM into live); the Intel log as a bag maps like the log.
 # A host tool: not run under a cross build's emulator.
@@ -68,11 +67,11 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME bag_test
            COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
                    ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_test.py ${cli_binary}
-                   ${PROJECT_SOURCE_DIR}/tools/bag2carmen)
+                   ${PROJECT_SOURCE_DIR}/tools/user/bag2carmen)
   set_tests_properties(bag_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
   add_test(NAME bag_dataset_test
            COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
                    ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_dataset_test.py ${cli_binary}
-                   ${PROJECT_SOURCE_DIR}/tools/bag2carmen ${PROJECT_SOURCE_DIR})
+                   ${PROJECT_SOURCE_DIR}/tools/user/bag2carmen ${PROJECT_SOURCE_DIR})
   set_tests_properties(bag_dataset_test PROPERTIES LABELS "e2e;dataset" SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()

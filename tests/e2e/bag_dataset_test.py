@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""tools/bag2carmen on a real log (issue #17): the Intel Research Lab log as
+"""tools/user/bag2carmen on a real log (issue #17): the Intel Research Lab log as
 a ROS 2 bag, as a robot records it, converts and maps within 0.003 m of the
 CARMEN log.
 

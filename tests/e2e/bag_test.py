@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""tools/bag2carmen end to end (issue #17): bags written with `rosbags` itself
+"""tools/user/bag2carmen end to end (issue #17): bags written with `rosbags` itself
 from the simulated office convert and map within 0.005 m of the CARMEN log.
 
   bag_test.py RBPF_SLAM BAG2CARMEN

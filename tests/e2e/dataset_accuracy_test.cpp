@@ -1,7 +1,7 @@
 // Accuracy on the benchmark logs at N = 30, seed 0: the defaults (loop closure
 // on) against the loop-closure issue's bounds, and --preset gmapping against
 // GMapping's own figures (parity). Skipped when the logs are absent. The
-// spread over seeds is tools/results.py's (docs/RESULTS.md), not CI's.
+// spread over seeds is tools/docs/results.py's (docs/RESULTS.md), not CI's.
 #include <gtest/gtest.h>
 
 #include <algorithm>

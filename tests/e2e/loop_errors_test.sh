@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# tools/loop-errors.py on a hand-made trajectory and relations: the split of
+# tools/research/loop-errors.py on a hand-made trajectory and relations: the split of
 # the mean error by loop can be worked out by hand.
-# Usage: loop_errors_test.sh PATH/TO/tools/loop-errors.py
+# Usage: loop_errors_test.sh PATH/TO/tools/research/loop-errors.py
 set -u
 tool=$1
 . "$(dirname "$0")/check.sh"

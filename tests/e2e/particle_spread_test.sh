@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/particle-spread on a short simulated log: one row per checkpoint and
+# tools/research/particle-spread on a short simulated log: one row per checkpoint and
 # one at the end, each row's numbers consistent with each other, the final
 # accuracy of the simulated world, and clear errors for bad input.
 # Usage: particle_spread_test.sh PATH/TO/rbpf-slam PATH/TO/particle-spread

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# tools/results.py on a simulated log laid out like the benchmark datasets:
+# tools/docs/results.py on a simulated log laid out like the benchmark datasets:
 # every run's row is its own eval, the summary's mean, median and worst are
 # those of the runs, both settings run (the preset without loop closure), a
 # missing log is skipped and a missing binary fails.
-# Usage: results_test.sh PATH/TO/rbpf-slam PATH/TO/tools/results.py
+# Usage: results_test.sh PATH/TO/rbpf-slam PATH/TO/tools/docs/results.py
 set -u
 bin=$1
 tool=$2

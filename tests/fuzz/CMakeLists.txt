@@ -1,5 +1,5 @@
 # Fuzz targets (libFuzzer) and their replay tests. docs/FUZZING.md tells how
-# to run them; tools/fuzz.sh runs them all.
+# to run them; tools/ci/fuzz.sh runs them all.
 #
 # A target is one source file NAME_fuzz.cpp defining LLVMFuzzerTestOneInput,
 # its seed inputs in corpus/NAME/ and the inputs of fixed findings in
@@ -16,6 +16,10 @@
 # corpus/NAME/ and regressions/NAME/.
 
 set(RBPF_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+if(RBPF_BUILD_TESTS)
+  # The replay driver, compiled once for every NAME_fuzz_replay.
+  add_library(rbpf_fuzz_replay_main OBJECT replay_main.cpp)
+endif()
 
 if(RBPF_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -66,7 +70,7 @@ function(rbpf_add_fuzz_target name)
     add_dependencies(rbpf_fuzz_all ${name}_fuzz)
   endif()
   if(RBPF_BUILD_TESTS)
-    add_executable(${name}_fuzz_replay ${source} ${RBPF_FUZZ_DIR}/replay_main.cpp)
+    add_executable(${name}_fuzz_replay ${source} $<TARGET_OBJECTS:rbpf_fuzz_replay_main>)
     target_include_directories(${name}_fuzz_replay PRIVATE ${RBPF_FUZZ_DIR})
     target_link_libraries(${name}_fuzz_replay PRIVATE ${libs})
     add_test(NAME fuzz_replay_${name}

@@ -12,6 +12,8 @@
 #include <string>
 #include <unistd.h>
 
+#include "../source_dir.h"
+
 namespace rbpf::test {
 
 // A fresh directory under the system temp dir, removed with its contents.
@@ -63,13 +65,13 @@ inline void write_gz(const std::string& path, const std::string& text) {
 }
 
 // Directory holding the benchmark logs: $RBPF_DATASETS, else
-// RBPF_SOURCE_DIR/../shared/datasets; empty if `file` is in neither.
+// test::source_dir()/../shared/datasets; empty if `file` is in neither.
 inline std::string dataset_path(const std::string& file) {
   if (const char* env = std::getenv("RBPF_DATASETS"); env && *env) {
     const auto p = std::filesystem::path(env) / file;
     if (std::filesystem::exists(p)) return p.string();
   }
-  const auto p = std::filesystem::path(RBPF_SOURCE_DIR) / ".." / "shared" / "datasets" / file;
+  const auto p = std::filesystem::path(source_dir()) / ".." / "shared" / "datasets" / file;
   return std::filesystem::exists(p) ? p.string() : std::string();
 }
 

@@ -42,7 +42,7 @@ std::string test_url(int salt) {
   return "udpm://239.255.76.67:" + std::to_string(20000 + (getpid() * 7 + salt) % 20000) + "?ttl=0";
 }
 
-// The receiving side of the map stream, as tools/rbpf-monitor does it.
+// The receiving side of the map stream, as tools/user/rbpf-monitor does it.
 struct MapReceiver {
   MapAssembler map{64};
   int tile_size = 64;

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Bandwidth of a `rbpf-slam map --publish` run at real-time playback.
 
-  tools/lcm-bandwidth.py SUMMARY.json LOG.clf[.gz]
+  tools/research/lcm-bandwidth.py SUMMARY.json LOG.clf[.gz]
 
 Reads the per-channel byte counts summary.json keeps under "lcm" and the
 log's duration (first to last laser timestamp), and prints a markdown table:

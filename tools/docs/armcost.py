@@ -2,7 +2,7 @@
 """Instructions per particle update on the boards, counted under qemu-user
 (issue #18): the cost figure that machine load does not change.
 
-  tools/armcost.py [--lines 3000] [--particles 30] [--skip-build] [--write]
+  tools/docs/armcost.py [--lines 3000] [--particles 30] [--skip-build] [--write]
 
 Builds the armhf (Odroid X2, Cortex-A9) and atom (Eee PC 1015, Atom N550)
 presets, cuts the first --lines lines of the Intel log, and maps them at
@@ -36,7 +36,7 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 COUNT = os.path.join(ROOT, "..", "shared", "armcost", "count.sh")
 DOC = os.path.join(ROOT, "docs", "BOARDS.md")
 BEGIN, END = "<!-- armcost:begin -->", "<!-- armcost:end -->"
@@ -77,7 +77,7 @@ def build(skip):
     if skip:
         return
     run([os.path.join(ROOT, "tools", "install-deps.sh"), "g++-" + ARMHF, "qemu-user"], cwd=ROOT)
-    run([os.path.join(ROOT, "tools", "sysroot.sh"), "armhf"], cwd=ROOT)
+    run([os.path.join(ROOT, "tools", "ci", "sysroot.sh"), "armhf"], cwd=ROOT)
     for preset in ("armhf", "atom"):
         run(["cmake", "--preset", preset], cwd=ROOT, stdout=subprocess.DEVNULL)
         run(["cmake", "--build", "--preset", preset, "-j", str(os.cpu_count() or 2), "--target", "rbpf-slam"], cwd=ROOT,
@@ -167,7 +167,7 @@ def main():
 
     lines = []
     w = lines.append
-    w("Counted by `tools/armcost.py` on %s, commit `%s`: the first %d lines of the Intel log, `--threads 1`, "
+    w("Counted by `tools/docs/armcost.py` on %s, commit `%s`: the first %d lines of the Intel log, `--threads 1`, "
       "under `qemu-arm -cpu cortex-a9` (armhf) and `qemu-x86_64 -cpu n270,+lm` (atom: a Bonnell with long mode), with "
       "`../shared/armcost/count.sh`. Per particle update: instructions / (updates x N); marginal: the "
       "difference between N = %d and N = %d runs per update and extra particle. GMapping: upstream "

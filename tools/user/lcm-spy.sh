@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# lcm-spy with rbpf-slam's message types: tools/lcm-spy.sh [--lcm-url=URL]
+# lcm-spy with rbpf-slam's message types: tools/user/lcm-spy.sh [--lcm-url=URL]
 #
 # Debian 12's /usr/bin/lcm-spy passes -Xincgc, which Java 17 refuses, and sets
 # its own class path; this runs the same lcm.spy.Spy with the types jar
@@ -7,7 +7,7 @@
 # /usr/share/java) on the class path. With another lcm-spy (e.g. PyPI lcm's):
 #   CLASSPATH=build/lcmtypes/rbpf_lcmtypes.jar lcm-spy
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 jar=${RBPF_LCMTYPES_JAR:-}
 for cand in "$here/build/lcmtypes/rbpf_lcmtypes.jar" /usr/share/java/rbpf_lcmtypes.jar; do
   [ -z "$jar" ] && [ -f "$cand" ] && jar=$cand

@@ -9,7 +9,8 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))  # the source tree (tools/user/..)
 
 
 def find_lcm_gen():
@@ -23,7 +24,7 @@ def load_types(types_dir=None, prog="rbpf"):
     """Puts the types on sys.path and returns the rbpf_lcm package (bot_core
     beside it). Exits with a message naming what is missing."""
     if not types_dir:
-        sources = [os.path.join(ROOT, "src", "lcm", "types"), os.path.join(ROOT, "share", "rbpf-slam", "lcmtypes")]
+        sources = [os.path.join(ROOT, "src", "lcm", "types"), os.path.join(os.path.dirname(HERE), "share", "rbpf-slam", "lcmtypes")]
         src = next((d for d in sources if os.path.isdir(d)), None)
         gen = find_lcm_gen()
         if src is None or gen is None:

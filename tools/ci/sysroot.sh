@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Unpacks the target libraries rbpf-slam links (zlib, LCM and glib) into a build-local sysroot for
-# the cross toolchains: tools/sysroot.sh armhf|arm64  ->  build-sysroot/ARCH/
+# the cross toolchains: tools/ci/sysroot.sh armhf|arm64  ->  build-sysroot/ARCH/
 #
 # The .debs come from the host's own apt sources, through a private apt state
 # (build-sysroot/.apt-ARCH) that knows only ARCH, and are unpacked with
@@ -10,11 +10,11 @@
 # with the cross compiler (/usr/<triplet>); header-only libraries from the
 # host. Safe to run again: an up-to-date sysroot is kept.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-arch=${1:?usage: tools/sysroot.sh armhf|arm64}
+cd "$(dirname "$0")/../.."
+arch=${1:?usage: tools/ci/sysroot.sh armhf|arm64}
 case "$arch" in
   armhf|arm64) ;;
-  *) echo "tools/sysroot.sh: unknown architecture '$arch' (armhf or arm64)" >&2; exit 2 ;;
+  *) echo "tools/ci/sysroot.sh: unknown architecture '$arch' (armhf or arm64)" >&2; exit 2 ;;
 esac
 # zlib, and LCM with what its library needs at link and run time.
 packages=(zlib1g zlib1g-dev liblcm1 liblcm-dev libglib2.0-0 libpcre2-8-0 libffi8 libmount1 libblkid1 libselinux1)

@@ -12,12 +12,12 @@
 #   B. endurance: one hour of the simulated robot (10 Hz, 360 beams, 50 Hz
 #      odometry), replayed at --hour-speed (4: 15 min): the RSS trace must
 #      stay under the budget, and its growth over the hour is reported.
-# Usage: tools/load-test.sh [--bin build/src/app/rbpf-slam] [--conv build/tools/carmen2lcm]
+# Usage: tools/research/load-test.sh [--bin build/src/app/rbpf-slam] [--conv build/tools/carmen2lcm]
 #                           [--rate-duration 180] [--hour-speed 4] [--skip-hour] [--out DIR]
 # Needs lcm-logplayer (liblcm-bin) and python3. Timings depend on the machine
 # and its load: say which machine gave them.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 bin=build/src/app/rbpf-slam conv=build/tools/carmen2lcm rate_duration=180 hour_speed=4 skip_hour=0
 out=$(mktemp -d /tmp/rbpf-load.XXXXXX)
 while [ $# -gt 0 ]; do

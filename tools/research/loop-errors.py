@@ -2,7 +2,7 @@
 """Where a trajectory's error comes from: the Kümmerle et al. (2009) mean
 translational error split by the loops the relations span.
 
-  tools/loop-errors.py RELATIONS TRAJECTORY... --loop NAME:LEAVE_S:RETURN_S ...
+  tools/research/loop-errors.py RELATIONS TRAJECTORY... --loop NAME:LEAVE_S:RETURN_S ...
 
 A relation whose earlier time is before LEAVE_S and whose later time is after
 RETURN_S (seconds since the trajectory's first pose) spans that loop: its

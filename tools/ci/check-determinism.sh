@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Same seed, same log: the trajectory, the map bytes and summary.json's
 # figures other than times must be identical for 1, 2, 3, 4 and 8 threads and
-# for the serial (no OpenMP) build. Usage: tools/check-determinism.sh OPENMP_BIN SERIAL_BIN
+# for the serial (no OpenMP) build. Usage: tools/ci/check-determinism.sh OPENMP_BIN SERIAL_BIN
 set -euo pipefail
 omp_bin=$1
 serial_bin=$2

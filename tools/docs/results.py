@@ -10,7 +10,7 @@ the others 0-4. The maps of MIT at seed 0 in both settings are copied next to
 the page; the back-end's cost goes into BENCHMARKS.md beside it (its own
 section, replaced on every run). The runs of EXTRA (settings beyond these, each with its issue's
 bound) are made with --extra. Usage:
-    tools/results.py [--datasets DIR] [--particles 30] [--threads 0] [--seeds 0-4]
+    tools/docs/results.py [--datasets DIR] [--particles 30] [--threads 0] [--seeds 0-4]
                      [--mit-seeds 0-9] [--out docs/RESULTS.md] [--work out/results]
                      [--extra] [NAME ...]
 """
@@ -25,7 +25,7 @@ import sys
 
 from benchmark import cpu_model  # one way to name the machine, shared with the benchmark
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEFAULT_DATASETS = ["intel", "aces", "mit-killian"]
 SETTINGS = [("defaults", []), ("--preset gmapping", ["--preset", "gmapping"])]
 # Bounds on the mean translational error over seeds (and on the worst seed,
@@ -118,7 +118,7 @@ def main():
     lines = [
         "# Accuracy and time on the benchmark logs",
         "",
-        f"Made by `tools/results.py` on {datetime.date.today().isoformat()}, commit `{commit}`"
+        f"Made by `tools/docs/results.py` on {datetime.date.today().isoformat()}, commit `{commit}`"
         + (" (with uncommitted changes)" if dirty else "") + f", on {cpu_model()}, "
         f"{os.cpu_count()} logical CPUs, threads {a.threads or 'all'}. N = {a.particles}. Metric: Kümmerle "
         "et al. (2009) relations, mean translational error of a run; the tables give its mean, median "
@@ -177,7 +177,7 @@ def main():
               "  and blended by time (`core/trajectory/trajectory_interpolation.h`).",
               "- `longest update` is the filter update plus its loop search and optimisation.",
               "- Times are wall-clock on a shared machine: compare ratios from one run only",
-              "  (`tools/benchmark.py` for speed-ups)."]
+              "  (`tools/docs/benchmark.py` for speed-ups)."]
     if extra:
         lines += ["", "## Beyond the two settings", "",
                   "| log | settings | seed | trans. error [m] | bound | N (final) | lowest N | time [s] |",
@@ -196,13 +196,13 @@ def main():
     write_cost_section(os.path.join(os.path.dirname(a.out), "BENCHMARKS.md"), groups, commit, a.threads)
 
 
-MARK_BEGIN = "<!-- tools/results.py: loop-closure cost -->"
-MARK_END = "<!-- end of tools/results.py's section -->"
+MARK_BEGIN = "<!-- tools/docs/results.py: loop-closure cost -->"
+MARK_END = "<!-- end of tools/docs/results.py's section -->"
 
 
 def write_cost_section(path, groups, commit, threads):
     """The back-end's cost per log into BENCHMARKS.md, between its markers (replaced on every run)."""
-    rows = ["## Loop closure: cost per run (tools/results.py)", "",
+    rows = ["## Loop closure: cost per run (tools/docs/results.py)", "",
             f"From the runs of docs/RESULTS.md (commit `{commit}`, threads {threads or 'all'}, on {cpu_model()}); "
             "means over seeds, and the worst seed for the longest update. The loop work of one update is "
             "bounded by `loop_max_evaluations` point lookups (a search that meets it is `capped`: nothing is "

@@ -4,16 +4,16 @@
 # (which matches in single precision) and with the host build (double), the
 # same settings and seed, and fails if their translational errors (Kümmerle
 # et al.'s metric) differ by more than 0.001 m.
-#   tools/cross-arch.sh [--seeds "0 1 2"] [--threads N] [--tolerance M]
-# Needs build/ (tools/build.sh) and build-armhf/ (tools/cross-test.sh armhf).
+#   tools/ci/cross-arch.sh [--seeds "0 1 2"] [--threads N] [--tolerance M]
+# Needs build/ (tools/ci/build.sh) and build-armhf/ (tools/ci/cross-test.sh armhf).
 # The log comes from $RBPF_DATASETS or ../shared/datasets; without it the
 # check is skipped with a message. About 4 minutes a seed under qemu here
 # (2 threads; 8 at 1 thread on a loaded machine).
 set -euo pipefail
-usage() { echo "usage: tools/cross-arch.sh [--seeds \"0 1 2\"] [--threads N] [--tolerance M]" >&2; exit 2; }
+usage() { echo "usage: tools/ci/cross-arch.sh [--seeds \"0 1 2\"] [--threads N] [--tolerance M]" >&2; exit 2; }
 data=${RBPF_DATASETS:-}
 [ -n "$data" ] && data=$(realpath -m "$data")  # relative to the caller's directory
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 [ -n "$data" ] || data=../shared/datasets
 seeds="0" threads=2 tolerance=0.001
 while [ $# -gt 0 ]; do
@@ -32,7 +32,7 @@ if [ ! -f "$data/intel.clf.gz" ] || [ ! -f "$data/intel.relations" ]; then
 fi
 host=build/src/app/rbpf-slam board=build-armhf/src/app/rbpf-slam
 for b in "$host" "$board"; do
-  [ -x "$b" ] || { echo "cross-arch: $b is missing (tools/build.sh, tools/cross-test.sh armhf)" >&2; exit 1; }
+  [ -x "$b" ] || { echo "cross-arch: $b is missing (tools/ci/build.sh, tools/ci/cross-test.sh armhf)" >&2; exit 1; }
 done
 triplet=arm-linux-gnueabihf sysroot=$PWD/build-sysroot/armhf
 emulator=(qemu-arm -L /usr/$triplet -cpu cortex-a9

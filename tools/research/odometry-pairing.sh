@@ -7,9 +7,9 @@
 # interpolated at each scan's time, and with the latest message. Prints the
 # translational error (Kümmerle metric against the simulator's relations) per
 # seed and mean / median / worst per column.
-# Usage: tools/odometry-pairing.sh [--bin B] [--conv C] [--seeds "1 2 3 4 5"] [--rates "50 10 7"]
+# Usage: tools/research/odometry-pairing.sh [--bin B] [--conv C] [--seeds "1 2 3 4 5"] [--rates "50 10 7"]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 bin=build/src/app/rbpf-slam conv=build/tools/carmen2lcm seeds="1 2 3 4 5" rates="50 10 7"
 while [ $# -gt 0 ]; do
   case $1 in

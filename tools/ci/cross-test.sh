@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Cross-builds rbpf-slam for a board and runs its tests under qemu-user:
-#   tools/cross-test.sh armhf|aarch64|atom [--build-only]
+#   tools/ci/cross-test.sh armhf|aarch64|atom [--build-only]
 # armhf: Odroid X2 (Cortex-A9), aarch64: Raspberry Pi 3/4, atom: Eee PC 1015.
 # Installs what it needs (cross g++, qemu-user, file), unpacks the target
-# sysroot (tools/sysroot.sh), configures and builds with the CMake preset of
+# sysroot (tools/ci/sysroot.sh), configures and builds with the CMake preset of
 # that name into build-ARCH/, runs ctest without the benchmark-log tests
 # (label "dataset": hours under emulation), then packages the .deb, unpacks it
 # into a scratch root and maps a short simulated run with the packaged binary.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-target=${1:?usage: tools/cross-test.sh armhf|aarch64|atom [--build-only]}
+cd "$(dirname "$0")/../.."
+target=${1:?usage: tools/ci/cross-test.sh armhf|aarch64|atom [--build-only]}
 build_only=0
 [ "${2:-}" = "--build-only" ] && build_only=1
 case "$target" in
@@ -20,7 +20,7 @@ case "$target" in
   atom)    triplet="";                  deb_arch=amd64; file_says="x86-64"
            emulator=()  # native, as in toolchains/atom-n550.cmake, unless MOVBE is missing
            grep -qw movbe /proc/cpuinfo || emulator=(qemu-x86_64 -cpu Conroe,+movbe) ;;
-  *) echo "tools/cross-test.sh: unknown target '$target' (armhf, aarch64 or atom)" >&2; exit 2 ;;
+  *) echo "tools/ci/cross-test.sh: unknown target '$target' (armhf, aarch64 or atom)" >&2; exit 2 ;;
 esac
 jobs=$(nproc)
 start=$SECONDS
@@ -31,7 +31,7 @@ extra=(qemu-user file googletest)
 [ -n "$triplet" ] && extra+=("g++-$triplet")
 tools/install-deps.sh "${extra[@]}"
 if [ -n "$triplet" ]; then
-  tools/sysroot.sh "$deb_arch"
+  tools/ci/sysroot.sh "$deb_arch"
   emulator+=(-E "LD_LIBRARY_PATH=/usr/$triplet/lib:$PWD/build-sysroot/$deb_arch/lib/$triplet:$PWD/build-sysroot/$deb_arch/usr/lib/$triplet")
 fi
 
@@ -72,7 +72,7 @@ run=("${emulator[@]}" "$scratch/root/usr/bin/rbpf-slam")
 "${run[@]}" simulate --out "$scratch/sim/office.clf" --duration 60 > /dev/null
 "${run[@]}" map "$scratch/sim/office.clf" --out "$scratch/map" --particles 8 --seed 1
 "${run[@]}" eval --relations "$scratch/sim/office.relations" "$scratch/map/trajectory.txt"
-# Across architectures (issue #18): the same run by the host build (tools/build.sh).
+# Across architectures (issue #18): the same run by the host build (tools/ci/build.sh).
 # aarch64 and the Atom give the host's trajectory byte for byte (every double
 # beam-search path does the same IEEE double operations); armhf matches in single
 # precision (docs/BOARDS.md) and may differ: a build's error must stay within
@@ -96,6 +96,6 @@ if [ -x "$host" ]; then
       { echo "FAIL: $target maps more than 0.005 m off the host" >&2; exit 1; }
   fi
 else
-  echo "cross-architecture: no host build at $host to compare with (tools/build.sh)"
+  echo "cross-architecture: no host build at $host to compare with (tools/ci/build.sh)"
 fi
 phase "done: $deb"

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Memory over time of one `rbpf-slam map` run, from its summary.json.
 
-  tools/memory-plot.py SUMMARY.json OUT.png [--title TEXT]
+  tools/docs/memory-plot.py SUMMARY.json OUT.png [--title TEXT]
 
 Plots the filter's own count (map tiles, trajectory, total) and the process
 RSS, sampled every 25 updates (summary.json "memory_trace"), with the area the

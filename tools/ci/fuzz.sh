@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets (cmake --preset fuzz: clang, ASan + UBSan),
 # builds their corpora and runs each target in turn, one process at a time:
 #
-#   tools/fuzz.sh [--runs N] [--time S] [--no-build] [--report FILE] [TARGET...]
+#   tools/ci/fuzz.sh [--runs N] [--time S] [--no-build] [--report FILE] [TARGET...]
 #
 # Each target runs until N executions (default 1000000) or S seconds (default
 # 1800), whichever comes first; the environment can set the same with
@@ -25,7 +25,7 @@
 # tests/fuzz/regressions/TARGET/ so the ordinary ctest suite replays it
 # (fuzz_replay_TARGET). Exit status 1 if any target had a finding.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 root=$PWD
 
 runs=${RBPF_FUZZ_RUNS:-1000000}
@@ -41,19 +41,19 @@ while [ $# -gt 0 ]; do
     --report) report=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     -h|--help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    -*) echo "tools/fuzz.sh: unknown option $1" >&2; exit 2 ;;
+    -*) echo "tools/ci/fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
 all_targets=$(sed -n 's/^rbpf_add_fuzz_target(\([a-z0-9_]*\).*/\1/p' tests/fuzz/CMakeLists.txt)
 [ ${#targets[@]} -gt 0 ] || read -r -a targets <<< "$(echo $all_targets)"
 for t in "${targets[@]}"; do
-  grep -qx "$t" <<< "$all_targets" || { echo "tools/fuzz.sh: no target '$t' (targets: $(echo $all_targets))" >&2; exit 2; }
+  grep -qx "$t" <<< "$all_targets" || { echo "tools/ci/fuzz.sh: no target '$t' (targets: $(echo $all_targets))" >&2; exit 2; }
 done
 
 # --- build ---------------------------------------------------------------------
 if [ "$build" = 1 ]; then
-  command -v clang++ > /dev/null || { echo "tools/fuzz.sh: clang++ is needed (apt-get install clang libclang-rt-dev)" >&2; exit 1; }
+  command -v clang++ > /dev/null || { echo "tools/ci/fuzz.sh: clang++ is needed (apt-get install clang libclang-rt-dev)" >&2; exit 1; }
   cmake --preset fuzz > /dev/null
   cmake --build --preset fuzz -j "$build_jobs"
 fi
@@ -144,7 +144,7 @@ echo "machine: $cpu, $(nproc) cores, $os; $clang_version; commit $commit"
 found=0
 for t in "${targets[@]}"; do
   exe=$bin/${t}_fuzz
-  [ -x "$exe" ] || { echo "tools/fuzz.sh: $exe is not built" >&2; exit 1; }
+  [ -x "$exe" ] || { echo "tools/ci/fuzz.sh: $exe is not built" >&2; exit 1; }
   dir=$(corpus_for "$t")
   findings=build-fuzz/findings/$t
   mkdir -p "$findings"

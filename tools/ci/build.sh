@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Configures and builds rbpf-slam (Release, OpenMP) into build/.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 cmake --preset default > /dev/null
 cmake --build --preset default -j "$(nproc)"

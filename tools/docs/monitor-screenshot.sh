@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # A screenshot of the rbpf-monitor window, on a virtual X display (Xvfb), while
-# `rbpf-slam map --publish` maps a log: tools/monitor-screenshot.sh LOG OUT.png
+# `rbpf-slam map --publish` maps a log: tools/docs/monitor-screenshot.sh LOG OUT.png
 # [rbpf-slam map options...]. Needs xvfb and x11-apps (xwd), and the tools'
 # venv (tools/setup-venv.sh), whose matplotlib turns the X dump into a PNG.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-log=${1:?usage: tools/monitor-screenshot.sh LOG OUT.png [map options]}
-out=${2:?usage: tools/monitor-screenshot.sh LOG OUT.png [map options]}
+cd "$(dirname "$0")/../.."
+log=${1:?usage: tools/docs/monitor-screenshot.sh LOG OUT.png [map options]}
+out=${2:?usage: tools/docs/monitor-screenshot.sh LOG OUT.png [map options]}
 shift 2
 bin=${RBPF_SLAM:-build/src/app/rbpf-slam}
 display=:$((50 + $$ % 40))
@@ -15,7 +15,7 @@ tmp=$(mktemp -d)
 trap 'kill $(jobs -p) 2> /dev/null; rm -rf "$tmp"' EXIT
 Xvfb "$display" -screen 0 1000x900x24 > /dev/null 2>&1 &
 sleep 1
-DISPLAY=$display MPLBACKEND=TkAgg .venv/bin/python tools/rbpf-monitor --lcm-url "$url" > "$tmp/monitor.log" 2>&1 &
+DISPLAY=$display MPLBACKEND=TkAgg .venv/bin/python tools/user/rbpf-monitor --lcm-url "$url" > "$tmp/monitor.log" 2>&1 &
 for _ in $(seq 50); do grep -q listening "$tmp/monitor.log" && break; sleep 0.2; done
 "$bin" map "$log" --out "$tmp/out" --publish --lcm-url "$url" --quiet "$@"
 sleep 3  # the monitor redraws twice a second
