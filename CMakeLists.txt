@@ -64,21 +64,26 @@ if(RBPF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  # rbpf_add_test(NAME SOURCES... LIBS ... LABELS ...): a gtest executable, one
+  # rbpf_add_test(NAME SOURCES... LIBS ... LABELS ... [COST N]): a gtest executable, one
   # per test folder (and one per unit that replaces the global operator new:
   # tests/core/failing_new.h). The tests find the source tree through the
   # environment variable RBPF_SOURCE_DIR, not a compile definition: an
   # absolute path in the compile command would keep the compiler cache from
   # serving another clone. Tests are listed when ctest first runs them
   # (PRE_TEST), not at build time, where a cross build would start every
-  # test binary under its emulator.
+  # test binary under its emulator. COST: ctest starts tests of a higher cost
+  # first, so that on a fresh build directory (no timings yet) the long ones
+  # do not come last and leave the other cores idle.
   function(rbpf_add_test name)
-    cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+    cmake_parse_arguments(T "" "COST" "SOURCES;LIBS;LABELS" ${ARGN})
     add_executable(${name} ${T_SOURCES})
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
     set(properties ENVIRONMENT "RBPF_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
     if(T_LABELS)
       list(APPEND properties LABELS "${T_LABELS}")
+    endif()
+    if(T_COST)
+      list(APPEND properties COST ${T_COST})
     endif()
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
   endfunction()

@@ -33,5 +33,5 @@ rbpf_add_test(core_test LIBS rbpf_core SOURCES
 set_source_files_properties(common/parallel_for_test.cpp PROPERTIES COMPILE_OPTIONS "${RBPF_OPENMP_COMPILE_OPTIONS}")
 set_source_files_properties(matching/beam_score_test.cpp matching/beam_score_f32_test.cpp PROPERTIES
   COMPILE_DEFINITIONS "RBPF_SIMD=$<BOOL:${RBPF_SIMD}>")
-rbpf_add_test(filter_out_of_memory_test SOURCES filter/filter_out_of_memory_test.cpp LIBS rbpf_core)
-rbpf_add_test(refinement_out_of_memory_test SOURCES backend/refinement_out_of_memory_test.cpp LIBS rbpf_core)
+rbpf_add_test(filter_out_of_memory_test COST 50 SOURCES filter/filter_out_of_memory_test.cpp LIBS rbpf_core)
+rbpf_add_test(refinement_out_of_memory_test COST 50 SOURCES backend/refinement_out_of_memory_test.cpp LIBS rbpf_core)

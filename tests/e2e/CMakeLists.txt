@@ -2,9 +2,9 @@
 # executable), on the benchmark logs (skipped when absent), and the command
 # line itself.
 rbpf_add_test(e2e_test SOURCES sim_mapping_test.cpp loop_closure_test.cpp
-              LIBS rbpf_core rbpf_io rbpf_sim ZLIB::ZLIB LABELS e2e)
+              LIBS rbpf_core rbpf_io rbpf_sim ZLIB::ZLIB LABELS e2e COST 100)
 rbpf_add_test(dataset_accuracy_test SOURCES dataset_accuracy_test.cpp LIBS rbpf_core rbpf_io ZLIB::ZLIB
-              LABELS dataset)
+              LABELS dataset COST 200)
 
 # cli_test.sh runs the binary itself, so a cross build hands it a wrapper that
 # starts it through the toolchain's emulator (qemu-user).
@@ -53,11 +53,11 @@ set(RBPF_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
 add_test(NAME lcm_e2e_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_e2e_test.sh ${cli_binary} ${carmen2lcm_binary}
                  ${RBPF_PYTHON} ${PROJECT_SOURCE_DIR}/tools/user/rbpf-monitor)
-set_tests_properties(lcm_e2e_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
+set_tests_properties(lcm_e2e_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900 COST 100)
 add_test(NAME odometry_stream_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/odometry_stream_test.sh ${cli_binary} ${carmen2lcm_binary}
                  ${RBPF_PYTHON})
-set_tests_properties(odometry_stream_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
+set_tests_properties(odometry_stream_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900 COST 100)
 
 # tools/user/bag2carmen (host Python on the rosbags package): bags that rosbags
 # itself writes from the simulated office convert and map like the CARMEN log
@@ -68,10 +68,10 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
                    ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_test.py ${cli_binary}
                    ${PROJECT_SOURCE_DIR}/tools/user/bag2carmen)
-  set_tests_properties(bag_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
+  set_tests_properties(bag_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900 COST 100)
   add_test(NAME bag_dataset_test
            COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
                    ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_dataset_test.py ${cli_binary}
                    ${PROJECT_SOURCE_DIR}/tools/user/bag2carmen ${PROJECT_SOURCE_DIR})
-  set_tests_properties(bag_dataset_test PROPERTIES LABELS "e2e;dataset" SKIP_RETURN_CODE 77 TIMEOUT 900)
+  set_tests_properties(bag_dataset_test PROPERTIES LABELS "e2e;dataset" SKIP_RETURN_CODE 77 TIMEOUT 900 COST 200)
 endif()
