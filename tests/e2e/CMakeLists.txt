@@ -53,11 +53,11 @@ set(RBPF_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
 add_test(NAME lcm_e2e_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_e2e_test.sh ${cli_binary} ${carmen2lcm_binary}
                  ${RBPF_PYTHON} ${PROJECT_SOURCE_DIR}/tools/user/rbpf-monitor)
-set_tests_properties(lcm_e2e_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900 COST 100)
+set_tests_properties(lcm_e2e_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME odometry_stream_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/odometry_stream_test.sh ${cli_binary} ${carmen2lcm_binary}
                  ${RBPF_PYTHON})
-set_tests_properties(odometry_stream_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900 COST 100)
+set_tests_properties(odometry_stream_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # tools/user/bag2carmen (host Python on the rosbags package): bags that rosbags
 # itself writes from the simulated office convert and map like the CARMEN log
@@ -68,7 +68,7 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
                    ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_test.py ${cli_binary}
                    ${PROJECT_SOURCE_DIR}/tools/user/bag2carmen)
-  set_tests_properties(bag_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900 COST 100)
+  set_tests_properties(bag_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
   add_test(NAME bag_dataset_test
            COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
                    ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_dataset_test.py ${cli_binary}
