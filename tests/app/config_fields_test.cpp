@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "../source_dir.h"
 #include "app/options/config_fields.h"
-#include "core/slam_config.h"
 #include "core/slam_config.h"
 
 namespace rbpf {
@@ -79,7 +79,7 @@ TEST(ConfigFieldsTest, GmappingPresetSetsTheTablesColumn) {
 }
 
 TEST(ConfigFieldsTest, DocsParameterListIsTheTable) {
-  const std::string path = std::string(RBPF_SOURCE_DIR) + "/docs/design/parameters.md";
+  const std::string path = rbpf::test::source_dir() + "/docs/design/parameters.md";
   const std::string expected = config_fields_markdown();
   if (std::getenv("RBPF_WRITE_DOCS")) std::ofstream(path) << expected;
   std::ifstream in(path);
