@@ -72,6 +72,8 @@ const std::vector<ConfigField>& config_fields() {
       {"iterations", &S::iterations, "matcher step halvings", closed(0, 50, "in [0, 50]"), 5},
       {"lsigma", &S::lsigma, "likelihood: -d^2/lsigma per beam [m^2]", above(0, "> 0"), 0.075},
       {"ogain", &S::ogain, "likelihood smoothing gain", above(0, "> 0"), 3.0},
+      {"ogain_particles", &S::ogain_particles, "weights: w = exp(l / (ogain x this)); 0 = the current N",
+       closed(0, 100000, "in [0, 100000]"), 0},
       {"minimum_score", &S::minimum_score, "keep odometry below this score", finite("finite"), 0.0},
       {"free_cell_check", &S::free_cell_check, "match cells with free space in front", kNone, 0},
       {"match_from_odometry", &S::match_from_odometry, "also climb from the noise-free odometry prediction", kNone, 0},

@@ -63,6 +63,7 @@ TEST(SlamConfigTest, EachBadValueIsReportedByName) {
       {"iterations", [](SlamConfig& c) { c.iterations = 51; }, "51"},
       {"lsigma", [](SlamConfig& c) { c.lsigma = 0.0; }, "0"},
       {"ogain", [](SlamConfig& c) { c.ogain = kInf; }, "inf"},
+      {"ogain_particles", [](SlamConfig& c) { c.ogain_particles = -1; }, "-1"},
       {"lskip", [](SlamConfig& c) { c.lskip = -1; }, "-1"},
       {"minimum_score", [](SlamConfig& c) { c.minimum_score = kNaN; }, "nan"},
       {"resample_threshold", [](SlamConfig& c) { c.resample_threshold = 2.0; }, "2"},

@@ -243,7 +243,7 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points, double turn_rate_
     // likelihood is the same at every pose then (no beam matched), so η, its
     // integral over the motion prior, is the same constant; the sum of K
     // samples that approximates η elsewhere is on a scale up to log K higher,
-    // a bias that the weight gain 1 / (ogain N) shrinks to < 0.04 at the defaults.
+    // a bias that the weight gain 1 / (ogain ogain_particles) shrinks to < 0.04 at the defaults.
     if (config_.improved_proposal && o.matched) {
       const Proposal q = gaussian_proposal(matcher_, p.map, o.pose, motion_prior(p), points,
                                            proposal_);
@@ -375,7 +375,9 @@ void ParticleFilter::rebase(const std::vector<Pose2>& path_poses) {
 }
 
 double ParticleFilter::weight_gain() const {
-  return 1.0 / (config_.ogain * static_cast<double>(std::max<size_t>(1, particles_.size())));
+  const size_t count = config_.ogain_particles > 0 ? static_cast<size_t>(config_.ogain_particles)
+                                                   : std::max<size_t>(1, particles_.size());
+  return 1.0 / (config_.ogain * static_cast<double>(count));
 }
 
 std::vector<double> ParticleFilter::weights() const {

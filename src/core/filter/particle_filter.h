@@ -137,7 +137,8 @@ class ParticleFilter {
   // The particles' normalised importance weights, as resampling sees them
   // (normalize_log_weights with weight_gain()); they sum to 1.
   std::vector<double> weights() const;
-  // The gain applied to the log weights: 1 / (ogain N), GMapping's smoothing.
+  // The gain applied to the log weights: 1 / (ogain ogain_particles), or
+  // GMapping's 1 / (ogain N) with ogain_particles = 0 (N the current count).
   double weight_gain() const;
   // The particle with the highest lineage likelihood (GMapping's best particle).
   size_t best_index() const;

@@ -42,7 +42,14 @@ struct ParticleFilterOptions : SensorOptions,
   bool sample_every_scan = true;
 
   // --- matching and weights ---------------------------------------------------
-  double ogain = 3.0;          // likelihood smoothing: w = exp(l / (ogain * N))
+  double ogain = 3.0;          // likelihood smoothing: w = exp(l / (ogain * ogain_particles))
+  // The particle count the smoothing divides by. GMapping divides by the
+  // current count N (0 here): more particles then flatten every weight, the
+  // filter resamples less and keeps lineages whose maps disagree, and the
+  // best particle (the highest path likelihood) hops between them. A fixed
+  // count makes the weights a function of the likelihoods alone, whatever N
+  // (docs/design/filter.md, "Weights").
+  int ogain_particles = 30;
   double minimum_score = 0.0;  // below: keep the odometry pose
   // Also climb from the particle's odometry prediction x_{t-1} (+) u_t (its
   // pose at its last update moved by the odometry since, without the sampled

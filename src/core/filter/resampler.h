@@ -1,9 +1,10 @@
 // Importance weights and selective resampling (Grisetti et al. 2007).
 //
 // normalize_log_weights turns accumulated log-likelihoods l_i into normalised
-// weights w_i ∝ exp(gain (l_i - max l)), gain = 1 / (ogain N): GMapping's
-// smoothing of an over-confident likelihood. Neff = 1 / Σ w_i², the effective
-// sample size the paper resamples on (when Neff < N / 2).
+// weights w_i ∝ exp(gain (l_i - max l)) (the filter's gain: 1 / (ogain
+// ogain_particles), after GMapping's smoothing of an over-confident
+// likelihood). Neff = 1 / Σ w_i², the effective sample size the paper
+// resamples on (when Neff < N / 2).
 // low_variance_resample draws `count` indices with one uniform offset u0 in
 // [0, 1) (Thrun et al., Probabilistic Robotics, Table 4.4), so the result is a
 // pure function of the weights and u0.

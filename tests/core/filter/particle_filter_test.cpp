@@ -330,6 +330,7 @@ TEST(ParticleFilterTest, WeightsAreTheNormalisedSmoothedLogWeights) {
   SlamConfig c = small_config();
   c.particles = 5;
   c.ogain = 2.0;
+  c.ogain_particles = 0;  // GMapping's: the current count
   ParticleFilter f(c);
   const std::vector<LaserScan> scans = straight_run(13);
   for (size_t i = 0; i < scans.size(); ++i) f.process(scans[i]);
@@ -354,12 +355,25 @@ TEST(ParticleFilterTest, WeightsAreTheNormalisedSmoothedLogWeights) {
   EXPECT_NEAR(1.0, total, 1e-15);
 }
 
+TEST(ParticleFilterTest, AFixedSmoothingCountMakesTheGainIndependentOfTheParticleCount) {
+  // ogain_particles = 4: g = 1 / (2 x 4) with 3 particles and with 9.
+  for (const int n : {3, 9}) {
+    SlamConfig c = small_config();
+    c.particles = n;
+    c.ogain = 2.0;
+    c.ogain_particles = 4;
+    const ParticleFilter f(c);
+    EXPECT_DOUBLE_EQ(0.125, f.weight_gain()) << n;
+  }
+}
+
 TEST(ParticleFilterTest, ResampledChildrenShareTheTilesTheyDidNotChange) {
   // The robot turns in place at the room's centre with a narrow (±0.3 rad)
   // laser, so each update writes only the wall tiles in front of it and the
   // tiles seen before stay as they were.
   SlamConfig c = small_config();
   c.particles = 12;
+  c.ogain_particles = 0;       // the weights this sharing bound was worked out with
   c.resample_threshold = 1.0;  // resample at every update
   ParticleFilter f(c);
   for (int k = 0; k < 20; ++k) {
