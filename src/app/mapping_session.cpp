@@ -118,6 +118,7 @@ RunSummary MappingSession::run_summary(const nlohmann::json& source_summary, dou
   r.saves = saves_;
   r.final_save = final_;
   r.config = config_to_json(config_);
+  r.laser_time_offset = laser_time_offset_;
   return r;
 }
 

@@ -60,6 +60,10 @@ class MappingSession {
   bool save_due(double every_s) const;
   bool save(const std::string& out_dir, const nlohmann::json& source_summary);
 
+  // What summary.json says under "laser_time_offset" from now on (the
+  // source's offset; null: nothing).
+  void set_laser_time_offset(nlohmann::json offset) { laser_time_offset_ = std::move(offset); }
+
   // Prints the filter's totals and the files finish() wrote, to stdout.
   void print_outcome(const std::string& out_dir) const;
 
@@ -86,6 +90,7 @@ class MappingSession {
   size_t saves_ = 0;
   bool final_ = false;
   Stopwatch since_save_;  // since the session began or last saved
+  nlohmann::json laser_time_offset_;
   MapImage last_map_;  // the map the last write rendered, for the final publish
 };
 

@@ -109,6 +109,7 @@ nlohmann::json run_summary_json(const RunSummary& run) {
   j["map_written"] = run.map_written;  // false: rendering it ran out of memory
   // Which save this set of files is: periodic ones (--save-every) are not final.
   j["save"] = {{"count", run.saves}, {"final", run.final_save}, {"at_scan", s.scans}};
+  if (!run.laser_time_offset.is_null()) j["laser_time_offset"] = run.laser_time_offset;
   j["config"] = run.config;
   return j;
 }

@@ -58,6 +58,9 @@ struct RunSummary {
   size_t saves = 0;
   bool final_save = false;
   nlohmann::json config;  // the run's configuration (config_fields.h), as given
+  // The source's laser-odometry time offset (`map`: LogTimeOffset), written
+  // under "laser_time_offset" when not null.
+  nlohmann::json laser_time_offset;
 };
 
 nlohmann::json run_summary_json(const RunSummary& run);

@@ -23,6 +23,7 @@ add_library(rbpf_core STATIC
   odometry/time_offset_fit.cpp
   odometry/corrected_odometry.cpp
   odometry/scan_pairing.cpp
+  odometry/log_time_offset.cpp
   backend/closure_search.cpp
   backend/closure_graph.cpp
   backend/loop_closer.cpp

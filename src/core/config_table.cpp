@@ -156,6 +156,12 @@ const std::vector<ConfigField>& config_fields() {
       {"refine_rounds", &S::refine_rounds,
        "end of run: rounds of matching each update's scan on the finished map (0: off)",
        closed(0, 1000, "in [0, 1000]"), 0},
+      // --- laser-odometry time offset of a log (LaserTimeOffsetOptions; `map`)
+      {"laser_time_offset_s", &S::laser_time_offset_s,
+       "map: each scan gets the log's odometry at its stamp + this [s]; non-zero: not estimated",
+       closed(-10, 10, "in [-10, 10] s"), 0.0},
+      {"laser_time_offset_fit", &S::laser_time_offset_fit,
+       "map: estimate the offset from the log and apply it when clearly non-zero", kNone, 0},
   };
   return table;
 }

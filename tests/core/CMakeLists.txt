@@ -33,6 +33,7 @@ rbpf_add_test(odometry_buffer_test SOURCES odometry/odometry_buffer_test.cpp LIB
 rbpf_add_test(time_offset_fit_test SOURCES odometry/time_offset_fit_test.cpp LIBS rbpf_core)
 rbpf_add_test(corrected_odometry_test SOURCES odometry/corrected_odometry_test.cpp LIBS rbpf_core)
 rbpf_add_test(scan_pairing_test SOURCES odometry/scan_pairing_test.cpp LIBS rbpf_core)
+rbpf_add_test(log_time_offset_test SOURCES odometry/log_time_offset_test.cpp LIBS rbpf_core)
 rbpf_add_test(path_refinement_test SOURCES backend/path_refinement_test.cpp LIBS rbpf_core)
 rbpf_add_test(refinement_out_of_memory_test SOURCES backend/refinement_out_of_memory_test.cpp LIBS rbpf_core)
 rbpf_add_test(closure_search_test SOURCES backend/closure_search_test.cpp LIBS rbpf_core)

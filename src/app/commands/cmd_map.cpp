@@ -2,6 +2,7 @@
 // map.pgm/.yaml/.png, trajectory.txt and summary.json; with --publish, stream
 // the map, pose, particles and status over LCM as it goes.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <thread>
@@ -11,6 +12,7 @@
 #include "app/progress.h"
 #include "app/options/slam_options.h"
 #include "core/common/stopwatch.h"
+#include "core/odometry/log_time_offset.h"
 #include "io/log/carmen_reader.h"
 
 namespace rbpf {
@@ -32,6 +34,25 @@ nlohmann::json source_summary(const CarmenReaderStats& rs) {
   return scans;
 }
 
+nlohmann::json estimate_json(const TimeOffsetEstimate& e) {
+  nlohmann::json j = {{"valid", e.valid}, {"pairs", e.pairs}};
+  if (e.valid) {
+    j["offset_s"] = e.offset_s;
+    j["uncertainty_s"] = std::isfinite(e.uncertainty_s) ? nlohmann::json(e.uncertainty_s) : nlohmann::json();
+  }
+  return j;
+}
+
+// summary.json's "laser_time_offset": what was given, estimated and applied.
+nlohmann::json time_offset_json(const LogTimeOffsetParams& p, const LogTimeOffsetReport& r) {
+  nlohmann::json j = {{"given_s", p.laser_time_offset_s}, {"fit", p.fit},
+                      {"estimate", estimate_json(r.estimate)}, {"decided", r.decided},
+                      {"applied", r.applied}, {"applied_s", r.applied_s}};
+  if (r.decided) j["at_decision"] = estimate_json(r.at_decision);
+  if (r.applied) j["applied_from_s"] = r.applied_from_s;
+  return j;
+}
+
 void run_map(const MapArgs& a) {
   const SlamConfig config = build_config(a.slam);
   CarmenReaderOptions ro;
@@ -51,9 +72,39 @@ void run_map(const MapArgs& a) {
                 session.filter().threads(), static_cast<unsigned long long>(config.seed),
                 a.publish ? (a.realtime ? ", publishing at the log's pace" : ", publishing") : "");
 
+  const LogTimeOffsetParams offset_params = log_time_offset_params(config);
+  LogTimeOffset offset(offset_params);
+  // Feeds the scans the offset has ready to the filter; false when the
+  // filter ran out of memory (finish() writes what there is).
+  auto feed_ready = [&]() {
+    LaserScan ready;
+    while (offset.pop(ready)) {
+      NodeCounters counters;
+      counters.scans_received = static_cast<int64_t>(reader.stats().laser_scans);
+      counters.messages_rejected = static_cast<int64_t>(reader.stats().malformed);
+      const size_t updates_before = session.filter().stats().updates;
+      if (!session.process(ready, counters)) return false;
+      if (session.filter().stats().updates > updates_before) {
+        const ParticleFilter& f = session.filter();
+        const bool was_applied = offset.report().applied;
+        offset.report_update(ready.timestamp_s, f.particles()[f.best_index()].pose);
+        if (!was_applied && offset.report().applied && !a.slam.quiet)
+          std::printf("\nlaser time offset: the odometry of each scan's stamp %+.3f s from here on "
+                      "(fitted over %zu update pairs, uncertainty %.3f s)\n",
+                      offset.report().applied_s, offset.report().at_decision.pairs,
+                      offset.report().at_decision.uncertainty_s);
+      }
+      if (session.save_due(a.save_every_s)) {
+        session.set_laser_time_offset(time_offset_json(offset_params, offset.report()));
+        session.save(a.out_dir, source_summary(reader.stats()));
+      }
+    }
+    return true;
+  };
+
   Progress progress("map");
   LaserScan scan;
-  bool first = true;
+  bool first = true, out_of_memory = false;
   double log_t0 = 0.0;
   const Stopwatch wall;
   while (reader.next_scan(scan)) {
@@ -63,13 +114,16 @@ void run_map(const MapArgs& a) {
       if (due_s > 0.0) std::this_thread::sleep_until(wall.started() + std::chrono::duration<double>(due_s));
     }
     first = false;
-    NodeCounters counters;
-    counters.scans_received = static_cast<int64_t>(reader.stats().laser_scans);
-    counters.messages_rejected = static_cast<int64_t>(reader.stats().malformed);
-    if (!session.process(scan, counters)) break;  // out of memory: finish() writes what there is
-    if (session.save_due(a.save_every_s)) session.save(a.out_dir, source_summary(reader.stats()));
+    offset.push(scan);
+    if (!feed_ready()) {
+      out_of_memory = true;
+      break;
+    }
     progress.update(reader.progress(), session.filter().stats().scans, session.filter().stats().updates);
   }
+  offset.finish();
+  if (!out_of_memory) feed_ready();
+  session.set_laser_time_offset(time_offset_json(offset_params, offset.report()));
   progress.finish();
   const CarmenReaderStats& rs = reader.stats();
   if (!rs.stream_error.empty())

@@ -90,6 +90,15 @@ TimeOffsetEstimate TimeOffsetFit::estimate() const {
   const double shift = curvature > 0 ? 0.5 * (lo - hi) / curvature : 0.0;  // in [-0.5, 0.5] steps
   e.valid = true;
   e.offset_s = candidates_s_[best] + shift * params_.step_s;
+  // The curvature over a wider span than one step: the odometry's
+  // interpolation makes e(d) piecewise quadratic, kinked between steps.
+  const long want = std::max(1L, std::lround(kCurvatureSpan_s / params_.step_s));
+  const long room = static_cast<long>(std::min(best, cost_.size() - 1 - best));
+  const size_t k = static_cast<size_t>(std::min(want, room));
+  const double span_s = static_cast<double>(k) * params_.step_s;
+  const double a = (cost_[best - k] - 2.0 * mid + cost_[best + k]) / (2.0 * span_s * span_s);
+  const double s2 = mid / std::max(1.0, 3.0 * static_cast<double>(pairs_) - 1.0);
+  if (a > 0) e.uncertainty_s = std::sqrt(s2 / a);
   return e;
 }
 

@@ -9,6 +9,12 @@
 // candidate d on a grid over [-max_offset_s, max_offset_s] the fit sums
 //   e(d) = sum_k |dxy_match - dxy_odom(d)|^2 / sigma_xy^2 + (dth_match - dth_odom(d))^2 / sigma_th^2
 // and reports the d of least e, refined by a parabola through its neighbours.
+// Its uncertainty is that of a least-squares fit whose residuals have the
+// spread the least e(d) shows: with s^2 = e_min / (3 pairs - 1) and a the
+// curvature of e at the minimum (e ~ e_min + a (d - d0)^2, measured over
+// +- kCurvatureSpan_s or what the grid holds of it), sigma_d = sqrt(s^2 / a).
+// Consecutive pairs share an update, so it is a nominal figure, for telling
+// a clearly non-zero offset from none.
 // Only changes of velocity tell offsets apart (at constant velocity every d
 // gives the same motion): starts, stops and the beginnings and ends of turns.
 //
@@ -42,10 +48,13 @@ struct TimeOffsetEstimate {
   bool valid = false;   // at least min_pairs pairs, and the least e(d) inside the grid
   double offset_s = 0;  // d: add it to laser_time_offset_s
   size_t pairs = 0;     // pairs of consecutive updates summed
+  double uncertainty_s = INFINITY;  // sigma_d, set with valid (+inf where e(d) is flat)
 };
 
 class TimeOffsetFit {
  public:
+  static constexpr double kCurvatureSpan_s = 0.02;
+
   // Throws std::invalid_argument unless 0 < step_s <= max_offset_s <= 10 s,
   // max_offset_s / step_s <= 1e5 and the sigmas are > 0.
   explicit TimeOffsetFit(const TimeOffsetFitParams& params = {});
