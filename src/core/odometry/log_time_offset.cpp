@@ -39,8 +39,8 @@ LogTimeOffset::LogTimeOffset(const LogTimeOffsetParams& params)
     : params_(params), fit_odometry_(fit_stream_params()), fit_(params.fit_params) {
   if (!std::isfinite(params.laser_time_offset_s) || std::fabs(params.laser_time_offset_s) > 10.0)
     throw std::invalid_argument("LogTimeOffset: laser_time_offset_s must be finite and within 10 s");
-  if (!(params.min_offset_s >= 0) || !(params.min_sigmas >= 0))
-    throw std::invalid_argument("LogTimeOffset: min_offset_s and min_sigmas must be >= 0");
+  if (!(params.min_offset_s >= 0) || !(params.min_sigmas >= 0) || !(params.edge_sigmas >= 0))
+    throw std::invalid_argument("LogTimeOffset: min_offset_s, min_sigmas and edge_sigmas must be >= 0");
   report_.applied_s = params.laser_time_offset_s;
 }
 
@@ -93,7 +93,9 @@ void LogTimeOffset::report_update(double timestamp_s, const Pose2& matched) {
   report_.at_decision = report_.estimate;
   const TimeOffsetEstimate& e = report_.estimate;
   const double d = std::fabs(e.offset_s);
-  if (e.valid && d >= params_.min_offset_s && d >= params_.min_sigmas * e.uncertainty_s) {
+  const bool clear_of_zero = d >= params_.min_offset_s && d >= params_.min_sigmas * e.uncertainty_s;
+  const bool inside_grid = params_.fit_params.max_offset_s - d >= params_.edge_sigmas * e.uncertainty_s;
+  if (e.valid && clear_of_zero && inside_grid) {
     report_.applied = true;
     report_.applied_s = e.offset_s;
     report_.applied_from_s = timestamp_s;

@@ -18,7 +18,9 @@
 // applied. With fit on and laser_time_offset_s = 0, once the fit has
 // decide_after_pairs pairs it decides, once: the offset is applied from the
 // next scan on when the estimate is valid, |d| >= min_offset_s and |d| >=
-// min_sigmas * its uncertainty; else nothing ever changes. A non-zero
+// min_sigmas * its uncertainty, and it lies edge_sigmas * its uncertainty
+// inside the fit's grid (a least e(d) near max_offset_s may be a slope
+// falling beyond it, not a minimum); else nothing ever changes. A non-zero
 // laser_time_offset_s is the user's: applied from the first scan, the fit
 // only reported.
 //
@@ -45,8 +47,13 @@ struct LogTimeOffsetParams {
   bool fit = true;
   TimeOffsetFitParams fit_params;
   size_t decide_after_pairs = 100;  // pairs of consecutive updates before the decision
-  double min_offset_s = 0.02;       // an offset smaller than this is never applied
+  // An offset smaller than this is never applied: at 0.5 m/s it moves a
+  // scan's odometry by under 2.5 cm, half a default cell, which the matcher
+  // corrects anyway; the fit's nominal uncertainty alone is too optimistic
+  // (its pairs share updates) to let smaller ones change a run.
+  double min_offset_s = 0.05;
   double min_sigmas = 5.0;          // nor one within this many of its uncertainty of zero
+  double edge_sigmas = 2.0;         // nor one within this many of the fit's grid's edge
 };
 
 LogTimeOffsetParams log_time_offset_params(const LaserTimeOffsetOptions& options);
@@ -63,7 +70,7 @@ struct LogTimeOffsetReport {
 class LogTimeOffset {
  public:
   // Throws std::invalid_argument unless laser_time_offset_s is finite and
-  // within 10 s, min_offset_s and min_sigmas are >= 0 and the fit's
+  // within 10 s, min_offset_s, min_sigmas and edge_sigmas are >= 0 and the fit's
   // parameters are valid (TimeOffsetFit).
   explicit LogTimeOffset(const LogTimeOffsetParams& params);
 

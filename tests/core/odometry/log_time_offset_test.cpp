@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -48,15 +49,22 @@ struct Outcome {
 };
 
 // Pushes the log, pops what is ready after each scan, reports an update for
-// every fifth scan popped.
-Outcome run(double latency_s, const LogTimeOffsetParams& params = {}) {
+// every fifth scan popped, its match off the true pose by up to match_error_m
+// in x and y and match_error_m rad in heading (uniform, a fixed seed).
+Outcome run(double latency_s, const LogTimeOffsetParams& params = {}, double match_error_m = 0.0) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> error(-match_error_m, match_error_m);
   const TruePath path(kFirstScan_s + kScans * kScanPeriod_s + 1.0);
   LogTimeOffset offset(params);
   Outcome out;
   auto drain = [&] {
     LaserScan s;
     while (offset.pop(s)) {
-      if (out.popped.size() % 5 == 0) offset.report_update(s.timestamp_s, path.at(s.timestamp_s));
+      if (out.popped.size() % 5 == 0) {
+        const Pose2 truth = path.at(s.timestamp_s);
+        const Pose2 matched{truth.x + error(rng), truth.y + error(rng), truth.theta + error(rng)};
+        offset.report_update(s.timestamp_s, matched);
+      }
       out.popped.push_back(s);
     }
   };
@@ -101,6 +109,14 @@ TEST(LogTimeOffset, FindsAndAppliesALatencyOfATenthOfASecond) {
   EXPECT_GT(retimed, 300u);
 }
 
+TEST(LogTimeOffset, FindsTheLatencyThroughMatchErrors) {
+  // Matches off by up to 2 cm and 0.02 rad, as a filter's are.
+  const Outcome o = run(0.1, {}, 0.02);
+  ASSERT_TRUE(o.report.applied);
+  EXPECT_NEAR(o.report.applied_s, -0.1, 0.02);
+  EXPECT_GT(o.report.at_decision.uncertainty_s, 0.0);
+}
+
 TEST(LogTimeOffset, FindsALatencyTheOtherWay) {
   // Odometry behind the laser: the scan at t needs the log's odometry of a
   // later scan, which pop() waits for.
@@ -134,6 +150,19 @@ TEST(LogTimeOffset, AnOffsetBelowTheFloorIsNotApplied) {
   EXPECT_TRUE(o.report.decided);
   EXPECT_NEAR(o.report.at_decision.offset_s, -0.1, 0.02);
   EXPECT_FALSE(o.report.applied);
+}
+
+TEST(LogTimeOffset, AnOffsetNearTheGridsEdgeIsNotApplied) {
+  // max_offset_s = 0.15: the estimate of -0.1 lies 0.05 s inside the grid,
+  // which is fewer than edge_sigmas = 0.05 / uncertainty_s of it.
+  LogTimeOffsetParams p;
+  p.fit_params.max_offset_s = 0.15;
+  const Outcome near = run(0.1, p);
+  ASSERT_TRUE(near.report.at_decision.valid);
+  EXPECT_NEAR(near.report.at_decision.offset_s, -0.1, 0.02);
+  EXPECT_TRUE(near.report.applied);
+  p.edge_sigmas = 1.01 * (0.15 + near.report.at_decision.offset_s) / near.report.at_decision.uncertainty_s;
+  EXPECT_FALSE(run(0.1, p).report.applied);
 }
 
 TEST(LogTimeOffset, WithTheFitOffNothingIsDecided) {
@@ -171,6 +200,9 @@ TEST(LogTimeOffset, RefusesABadOffset) {
   EXPECT_THROW(LogTimeOffset{p}, std::invalid_argument);
   p.laser_time_offset_s = 0.0;
   p.min_sigmas = -1.0;
+  EXPECT_THROW(LogTimeOffset{p}, std::invalid_argument);
+  p.min_sigmas = 5.0;
+  p.edge_sigmas = NAN;
   EXPECT_THROW(LogTimeOffset{p}, std::invalid_argument);
 }
 
