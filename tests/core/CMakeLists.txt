@@ -35,6 +35,7 @@ rbpf_add_test(core_test LIBS rbpf_core SOURCES
   odometry/time_offset_fit_test.cpp
   odometry/corrected_odometry_test.cpp
   odometry/scan_pairing_test.cpp
+  odometry/log_time_offset_test.cpp
   slam_config_test.cpp
   slam_pipeline_test.cpp
 )

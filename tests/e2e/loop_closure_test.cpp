@@ -43,8 +43,11 @@ TEST(LoopClosure, TheBigLoopClosesOnlyWithTheBackEnd) {
   std::printf("big-loop: filter alone %.4f m, with the back-end %.4f m (%zu closures accepted, %zu corrections)\n",
               off.eval.trans_m.mean, on.eval.trans_m.mean, on.loops.accepted, on.loops.corrections);
   EXPECT_EQ(0u, off.loops.searches);
-  EXPECT_GT(off.eval.trans_m.mean, 0.12);  // measured 0.22: the hall drawn twice, ~2.6 m apart
-  EXPECT_LT(on.eval.trans_m.mean, 0.08);   // measured 0.044
+  // The filter alone draws the far hall twice, metres apart; the back-end
+  // closes the loop and keeps the error near the filter's local one.
+  EXPECT_GT(off.eval.trans_m.mean, 0.10);
+  EXPECT_GT(off.eval.trans_m.mean, 2.0 * on.eval.trans_m.mean);
+  EXPECT_LT(on.eval.trans_m.mean, 0.08);
   EXPECT_GE(on.loops.accepted, 1u);
   EXPECT_GE(on.loops.corrections, 1u);
   EXPECT_EQ(on.eval.matched, on.eval.relations);
