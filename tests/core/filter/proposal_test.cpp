@@ -21,6 +21,12 @@ namespace {
 constexpr double kStep = 0.01;
 constexpr double kTurn = 0.005;
 constexpr double kFlat = 1e6;
+// The armhf build's matcher scores in single precision (a beam's distance to
+// about 1e-7 relative), so the likelihoods, and the fits made of them, are
+// held to what that allows; elsewhere they agree far closer.
+constexpr double kMeanTol = 1e-8;      // m, rad
+constexpr double kRelTol = 1e-6;       // relative, for the variances
+constexpr double kLogEtaTol = 1e-6;
 
 ProposalOptions grid() {
   ProposalOptions p;
@@ -55,20 +61,20 @@ TEST(ProposalTest, AFlatPriorAndAGaussianLikelihoodGiveItsFit) {
   const Proposal p = gaussian_proposal(matcher(), map, mode, prior, beam_at_the_laser(), grid());
   EXPECT_EQ(p.samples, 27);
   // Symmetric about the mode in every axis: the mean is the mode.
-  EXPECT_NEAR(p.mean.x, mode.x, 1e-12);
-  EXPECT_NEAR(p.mean.y, mode.y, 1e-12);
-  EXPECT_NEAR(p.mean.theta, mode.theta, 1e-12);
+  EXPECT_NEAR(p.mean.x, mode.x, kMeanTol);
+  EXPECT_NEAR(p.mean.y, mode.y, kMeanTol);
+  EXPECT_NEAR(p.mean.theta, mode.theta, kMeanTol);
   const double w = std::exp(-1.0);
-  EXPECT_NEAR(p.covariance(0, 0), three_point_variance(kStep, w), 1e-12);
-  EXPECT_NEAR(p.covariance(1, 1), three_point_variance(kStep, w), 1e-12);
-  EXPECT_NEAR(p.covariance(2, 2), three_point_variance(kTurn, 1.0), 1e-12);  // 2 a^2 / 3
+  EXPECT_NEAR(p.covariance(0, 0), three_point_variance(kStep, w), kRelTol * three_point_variance(kStep, w));
+  EXPECT_NEAR(p.covariance(1, 1), three_point_variance(kStep, w), kRelTol * three_point_variance(kStep, w));
+  EXPECT_NEAR(p.covariance(2, 2), three_point_variance(kTurn, 1.0), kRelTol * three_point_variance(kTurn, 1.0));  // 2 a^2 / 3
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (i != j) {
         EXPECT_NEAR(p.covariance(i, j), 0.0, 1e-15) << i << ", " << j;
       }
   // eta = (1 + 2 e^-1)^2 x 3, the mode's tau being exp(0) = 1.
-  EXPECT_NEAR(p.log_eta, 2 * std::log(1 + 2 * w) + std::log(3.0), 1e-9);
+  EXPECT_NEAR(p.log_eta, 2 * std::log(1 + 2 * w) + std::log(3.0), kLogEtaTol);
 }
 
 TEST(ProposalTest, ThePriorPullsTheMeanTowardsItsOwn) {
@@ -82,15 +88,15 @@ TEST(ProposalTest, ThePriorPullsTheMeanTowardsItsOwn) {
   const double w_back = std::exp(-2.0), w_mode = std::exp(-0.5);
   const double eta_x = w_back + w_mode + 1.0;
   const double mean_x = kStep * (1.0 - w_back) / eta_x;
-  EXPECT_NEAR(p.mean.x, mean_x, 1e-12);
-  EXPECT_NEAR(p.mean.y, 0.0, 1e-12);
-  EXPECT_NEAR(p.mean.theta, 0.0, 1e-12);
+  EXPECT_NEAR(p.mean.x, mean_x, kMeanTol);
+  EXPECT_NEAR(p.mean.y, 0.0, kMeanTol);
+  EXPECT_NEAR(p.mean.theta, 0.0, kMeanTol);
   const double var_x = (w_back * (-kStep - mean_x) * (-kStep - mean_x) + w_mode * mean_x * mean_x +
                         (kStep - mean_x) * (kStep - mean_x)) / eta_x;
-  EXPECT_NEAR(p.covariance(0, 0), var_x, 1e-12);
-  EXPECT_NEAR(p.covariance(1, 1), three_point_variance(kStep, 1.0), 1e-12);
+  EXPECT_NEAR(p.covariance(0, 0), var_x, kRelTol * var_x);
+  EXPECT_NEAR(p.covariance(1, 1), three_point_variance(kStep, 1.0), kRelTol * three_point_variance(kStep, 1.0));
   // The largest tau is 1 (at +s): eta = eta_x x 3 x 3.
-  EXPECT_NEAR(p.log_eta, std::log(eta_x * 9.0), 1e-9);
+  EXPECT_NEAR(p.log_eta, std::log(eta_x * 9.0), kLogEtaTol);
 }
 
 TEST(ProposalTest, ThePriorsSigmasAreInItsOwnFrame) {
@@ -101,9 +107,9 @@ TEST(ProposalTest, ThePriorsSigmasAreInItsOwnFrame) {
   const MotionPrior prior{{0.0, kStep, kPi / 2}, Eigen::Vector3d(kStep, kFlat, kFlat)};
   const Proposal p = gaussian_proposal(matcher(), empty, mode, prior, no_beams, grid());
   const double w_back = std::exp(-2.0), w_mode = std::exp(-0.5);
-  EXPECT_NEAR(p.mean.x, 0.0, 1e-12);
-  EXPECT_NEAR(p.mean.y, kStep * (1.0 - w_back) / (w_back + w_mode + 1.0), 1e-12);
-  EXPECT_NEAR(p.mean.theta, kPi / 2, 1e-12);
+  EXPECT_NEAR(p.mean.x, 0.0, kMeanTol);
+  EXPECT_NEAR(p.mean.y, kStep * (1.0 - w_back) / (w_back + w_mode + 1.0), kMeanTol);
+  EXPECT_NEAR(p.mean.theta, kPi / 2, kMeanTol);
 }
 
 TEST(ProposalTest, ANoughtRangeGridIsTheModeAlone) {
