@@ -45,6 +45,23 @@ set_tests_properties(loop_errors_test PROPERTIES LABELS e2e)
 add_test(NAME results_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results_test.sh ${cli_binary} ${PROJECT_SOURCE_DIR}/tools/docs/results.py)
 set_tests_properties(results_test PROPERTIES LABELS e2e)
+add_test(NAME results_robustness_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results_robustness_test.sh ${cli_binary} ${PROJECT_SOURCE_DIR}/tools/docs/results.py)
+set_tests_properties(results_robustness_test PROPERTIES LABELS e2e)
+
+# One short simulated case per odometry fault (the full matrix is
+# tools/docs/results.py --robustness, hours, not here): each maps one office
+# lap with its fault and is held to the fault-free lap's error, which the
+# fixture sim_fault_reference measures first.
+set(sim_faults_dir ${CMAKE_CURRENT_BINARY_DIR}/sim_faults)
+add_test(NAME sim_fault_reference
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_faults_test.sh ${cli_binary} ${sim_faults_dir} reference)
+set_tests_properties(sim_fault_reference PROPERTIES LABELS e2e FIXTURES_SETUP sim_fault_reference)
+foreach(fault latency turn-loss slips heading-bias laser-offset odom-none)
+  add_test(NAME sim_fault_${fault}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_faults_test.sh ${cli_binary} ${sim_faults_dir} ${fault})
+  set_tests_properties(sim_fault_${fault} PROPERTIES LABELS e2e FIXTURES_REQUIRED sim_fault_reference)
+endforeach()
 
 # The LCM bridge end to end: publisher -> monitor (tools/user/rbpf-monitor, on the
 # host's Python even for a cross build), and an LCM log replayed into `live`.

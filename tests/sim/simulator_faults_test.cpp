@@ -340,6 +340,111 @@ TEST_F(FaultsTest, CorridorRoomsLapVisitsEveryRoomAndComesBack) {
   EXPECT_GT(clearance, 0.4);
 }
 
+// The odometry increment of each scan interval, (k - 1, k), from scan k - 1's frame.
+std::vector<Pose2> increments(const std::vector<LaserScan>& scans) {
+  std::vector<Pose2> d;
+  for (size_t k = 1; k < scans.size(); ++k) d.push_back(between(scans[k - 1].odometry, scans[k].odometry));
+  return d;
+}
+
+bool same_pose(const Pose2& a, const Pose2& b, double tol) {
+  return position_error(a, b) <= tol && std::abs(normalize_angle(a.theta - b.theta)) <= tol;
+}
+
+// With the odometry noise on: each fault changes the odometry only where it
+// acts, from the same noise draws (its own random numbers come from streams
+// of their own), and never the truth, the relations, the time stamps or the
+// ranges (but for the laser offset, which moves the laser, not the odometry).
+TEST_F(FaultsTest, FaultsActOnlyWhereTheyActAndKeepTheNoiseDraws) {
+  SimulatorOptions o;
+  o.duration_s = 80.0;
+  run(o, "plain");
+  const std::vector<LaserScan> plain = read_log(path("plain.log")).scans;
+  const std::vector<TimedPose> gt = read_trajectory(path("plain.gt"));
+  const std::vector<Pose2> plain_d = increments(plain);
+  ASSERT_EQ(plain.size(), gt.size());
+  struct Case {
+    const char* name;
+    void (*set)(SimulatorOptions&);
+  };
+  const Case cases[] = {
+      {"latency", [](SimulatorOptions& f) { f.odom_latency_s = 0.2; }},
+      {"turn-loss", [](SimulatorOptions& f) { f.turn_loss_fraction = 0.3; }},
+      {"slips", [](SimulatorOptions& f) { f.slip_rate_per_min = 6.0, f.slip_m = 0.2; }},
+      {"laser-offset", [](SimulatorOptions& f) { f.laser_offset = {0.2, 0.05, 0.03}; }},
+  };
+  for (const Case& c : cases) {
+    SimulatorOptions f = o;
+    c.set(f);
+    run(f, c.name);
+    EXPECT_EQ(slurp(path(std::string(c.name) + ".gt")), slurp(path("plain.gt"))) << c.name;
+    EXPECT_EQ(slurp(path(std::string(c.name) + ".rel")), slurp(path("plain.rel"))) << c.name;
+    const std::vector<LaserScan> scans = read_log(path(std::string(c.name) + ".log")).scans;
+    ASSERT_EQ(scans.size(), plain.size()) << c.name;
+    for (size_t k = 0; k < scans.size(); ++k) {
+      ASSERT_EQ(scans[k].timestamp_s, plain[k].timestamp_s) << c.name << " scan " << k;
+      if (f.laser_offset.x == 0.0) {
+        ASSERT_EQ(scans[k].ranges_m, plain[k].ranges_m) << c.name << " scan " << k;
+      }
+    }
+    const std::vector<Pose2> d = increments(scans);
+    const std::string name = c.name;
+    size_t changed = 0;  // intervals whose increment is not the plain run's
+    for (size_t k = 0; k < d.size(); ++k) {
+      const bool same = same_pose(d[k], plain_d[k], 2e-5);
+      changed += same ? 0 : 1;
+      const double true_turn = std::abs(normalize_angle(gt[k + 1].pose.theta - gt[k].pose.theta));
+      if (name == "latency") {
+        // One scan interval late: scan k + 1 carries scan k's odometry, noise and all.
+        ASSERT_TRUE(same_pose(scans[k + 1].odometry, plain[k].odometry, 2e-6)) << "scan " << k + 1;
+      } else if (name == "turn-loss") {
+        // An interval with no fast step (each turns >= 0.01 rad) keeps its increment.
+        if (!same) {
+          ASSERT_GE(true_turn, f.turn_loss_min_rate * 0.02 - 1e-6) << "interval " << k;
+        }
+      } else if (name == "slips") {
+        // Slips move forward only: every heading is the plain run's.
+        ASSERT_NEAR(normalize_angle(scans[k + 1].odometry.theta - plain[k + 1].odometry.theta), 0.0, 2e-6)
+            << "scan " << k + 1;
+      } else {  // the laser offset: the odometry is the plain run's
+        ASSERT_TRUE(same_pose(scans[k + 1].odometry, plain[k + 1].odometry, 2e-6)) << "scan " << k + 1;
+      }
+    }
+    if (name == "turn-loss" || name == "slips") {
+      EXPECT_GT(changed, 3u) << name;
+      EXPECT_LT(changed, d.size() / 2) << name << ": the fault acts in places only";
+    }
+  }
+}
+
+// The faults' own random numbers are the seed's: the same options give the
+// same bytes, another seed other turn losses and other slips.
+TEST_F(FaultsTest, FaultedRunsAreReproducibleAndFollowTheSeed) {
+  SimulatorOptions o = noise_free(60.0);
+  o.turn_loss_fraction = 0.3;
+  o.slip_rate_per_min = 6.0;
+  o.odom_latency_s = -0.1;
+  o.odom_rot_bias_per_m = 0.002;
+  o.seed = 5;
+  run(o, "a");
+  run(o, "b");
+  EXPECT_EQ(slurp(path("a.log")), slurp(path("b.log")));
+  o.seed = 6;
+  run(o, "c");
+  EXPECT_EQ(slurp(path("a.gt")), slurp(path("c.gt")));
+  const std::vector<LaserScan> a = read_log(path("a.log")).scans, c = read_log(path("c.log")).scans;
+  ASSERT_EQ(a.size(), c.size());
+  // Noise-free: the two runs differ only by their faults' draws, in heading
+  // (the turns) and in position (the slips).
+  double heading = 0.0, position = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    heading = std::max(heading, std::abs(normalize_angle(a[k].odometry.theta - c[k].odometry.theta)));
+    position = std::max(position, position_error(a[k].odometry, c[k].odometry));
+  }
+  EXPECT_GT(heading, 0.005);
+  EXPECT_GT(position, 0.05);
+}
+
 void expect_invalid(SimulatorOptions o, const std::string& must_mention, const std::string& dir) {
   try {
     simulate(o, dir + "/x.log", dir + "/x.gt", dir + "/x.rel");
