@@ -41,7 +41,12 @@ MappingSession::MappingSession(const SlamConfig& config, std::unique_ptr<SlamPub
 NodeCounters MappingSession::with_rss(NodeCounters counters) const {
   counters.rss_bytes = static_cast<int64_t>(current_rss_bytes());
   counters.source = source_;
+  counters.health = health();
   return counters;
+}
+
+HealthReport MappingSession::health() const {
+  return assess_health(health_inputs(pipeline_.filter().stats(), pipeline_.loop_closer().stats()));
 }
 
 bool MappingSession::process(const LaserScan& scan, NodeCounters counters) {
@@ -119,6 +124,7 @@ RunSummary MappingSession::run_summary(const nlohmann::json& source_summary, dou
   r.final_save = final_;
   r.config = config_to_json(config_);
   r.laser_time_offset = laser_time_offset_;
+  r.health = health();
   return r;
 }
 
@@ -220,6 +226,15 @@ void MappingSession::finish(const std::string& out_dir, const nlohmann::json& so
   }
   final_ = true;
   write_outputs(out_dir, source_summary);
+  // A warning, printed under --quiet too: the files are written, but a user
+  // should not take the map for right.
+  const HealthReport h = health();
+  if (h.verdict != HealthVerdict::kOk) {
+    std::fprintf(stderr, "warning: the run looks %s%s (summary.json \"health\"):\n", health_verdict_name(h.verdict),
+                 h.verdict == HealthVerdict::kLost ? ": the map is probably broken"
+                                                   : ": check the map before trusting it");
+    for (const std::string& reason : h.reasons) std::fprintf(stderr, "  - %s\n", reason.c_str());
+  }
   if (publisher_ && map_written_) {
     try {
       publisher_->finish(pipeline_.filter(), last_map_, with_rss(counters));

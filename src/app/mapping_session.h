@@ -64,6 +64,9 @@ class MappingSession {
   // source's offset; null: nothing).
   void set_laser_time_offset(nlohmann::json offset) { laser_time_offset_ = std::move(offset); }
 
+  // Whether the run looks broken so far (core/health.h, from the pipeline's counters).
+  HealthReport health() const;
+
   // Prints the filter's totals and the files finish() wrote, to stdout.
   void print_outcome(const std::string& out_dir) const;
 

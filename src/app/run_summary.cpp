@@ -7,6 +7,18 @@
 
 namespace rbpf {
 
+nlohmann::json health_json(const HealthReport& health) {
+  nlohmann::json checks = nlohmann::json::object();
+  for (const HealthCheck& c : health.checks)
+    checks[c.name] = {{"count", c.count},
+                      {"of", c.total},
+                      {"share", c.share},
+                      {"degraded_at", c.degraded_at},
+                      {"lost_at", c.lost_at > 0.0 ? nlohmann::json(c.lost_at) : nlohmann::json()},
+                      {"level", health_verdict_name(c.level)}};
+  return {{"verdict", health_verdict_name(health.verdict)}, {"reasons", health.reasons}, {"checks", checks}};
+}
+
 nlohmann::json run_summary_json(const RunSummary& run) {
   const FilterStats& s = run.filter;
   const FilterMemory& m = run.memory;
@@ -20,7 +32,8 @@ nlohmann::json run_summary_json(const RunSummary& run) {
   j["scans"]["time_backwards"] = s.time_backwards;
   j["scans"]["odometry_jumps"] = s.odometry_jumps;
   j["filter"] = {{"updates", s.updates},         {"resamplings", s.resamplings},
-                 {"unmatched", s.unmatched},     {"last_neff", s.last_neff},
+                 {"unmatched", s.unmatched},     {"particle_updates", s.particle_updates},
+                 {"low_score_updates", s.low_score_updates}, {"last_neff", s.last_neff},
                  {"score_evaluations", s.score_evaluations}, {"guard_searches", s.guard_searches}, {"guard_lost", s.guard_lost},
                  {"guard_particles_moved", s.guard_particles_moved},
                  {"particles_requested", run.particles_requested},
@@ -39,6 +52,7 @@ nlohmann::json run_summary_json(const RunSummary& run) {
                        {"searches", ls.searches},
                        {"found", ls.found},
                        {"accepted", ls.accepted},
+                       {"added_to_graph", ls.added_to_graph},
                        {"rejected_ambiguous", ls.rejected_ambiguous},
                        {"rejected_inconsistent", ls.rejected_inconsistent},
                        {"rejected_unconfirmed", ls.rejected_unconfirmed},
@@ -110,6 +124,7 @@ nlohmann::json run_summary_json(const RunSummary& run) {
   // Which save this set of files is: periodic ones (--save-every) are not final.
   j["save"] = {{"count", run.saves}, {"final", run.final_save}, {"at_scan", s.scans}};
   if (!run.laser_time_offset.is_null()) j["laser_time_offset"] = run.laser_time_offset;
+  j["health"] = health_json(run.health);
   j["config"] = run.config;
   return j;
 }

@@ -6,7 +6,8 @@
 // keys log, scans (the source's counts, with the filter's added), filter,
 // time_s, loop_closure, refinement, update_ms, memory, memory_budget,
 // memory_trace, rss_trace, lcm (only when published), out_of_memory,
-// map_written, save and config.
+// map_written, save, health (core/health.h: the verdict, its reasons and
+// every check's numbers) and config.
 #pragma once
 
 #include <cstddef>
@@ -21,6 +22,7 @@
 #include "core/backend/path_refinement.h"
 #include "core/filter/memory_account.h"
 #include "core/filter/particle_filter.h"
+#include "core/health.h"
 #include "lcm/slam_publisher.h"
 
 namespace rbpf {
@@ -57,6 +59,8 @@ struct RunSummary {
   bool map_written = false;
   size_t saves = 0;
   bool final_save = false;
+  // Whether the run looks broken (assess_health of the counters above).
+  HealthReport health;
   nlohmann::json config;  // the run's configuration (config_fields.h), as given
   // The source's laser-odometry time offset (`map`: LogTimeOffset), written
   // under "laser_time_offset" when not null.
@@ -64,5 +68,8 @@ struct RunSummary {
 };
 
 nlohmann::json run_summary_json(const RunSummary& run);
+// summary.json's "health": {"verdict", "reasons", "checks": {name: {"count",
+// "of", "share", "degraded_at", "lost_at" (null: never), "level"}}}.
+nlohmann::json health_json(const HealthReport& health);
 
 }  // namespace rbpf

@@ -28,6 +28,7 @@ add_library(rbpf_core STATIC
   backend/loop_closer.cpp
   backend/path_refinement.cpp
   slam_pipeline.cpp
+  health.cpp
 )
 target_link_libraries(rbpf_core PUBLIC rbpf_types)
 # OpenMP privately: what links rbpf_core links the runtime but compiles

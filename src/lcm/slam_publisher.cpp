@@ -202,14 +202,13 @@ void SlamPublisher::publish_map(const ParticleFilter& filter, const MapImage& ma
     const std::vector<const TrajectoryNode*> nodes = filter.best_path();
     const size_t cap = static_cast<size_t>(std::max(2, options_.max_path_poses));
     const size_t stride = (nodes.size() + cap - 1) / cap;
-    for (size_t i = 0; i < nodes.size(); i += std::max<size_t>(1, stride)) {
-      path.x_m.push_back(static_cast<float>(nodes[i]->pose.x));
-      path.y_m.push_back(static_cast<float>(nodes[i]->pose.y));
-    }
-    if (!nodes.empty() && (nodes.size() - 1) % std::max<size_t>(1, stride) != 0) {
-      path.x_m.push_back(static_cast<float>(nodes.back()->pose.x));
-      path.y_m.push_back(static_cast<float>(nodes.back()->pose.y));
-    }
+    auto add = [&](const TrajectoryNode* node) {
+      path.x_m.push_back(static_cast<float>(node->pose.x));
+      path.y_m.push_back(static_cast<float>(node->pose.y));
+      path.update.push_back(static_cast<int32_t>(node->update));
+    };
+    for (size_t i = 0; i < nodes.size(); i += std::max<size_t>(1, stride)) add(nodes[i]);
+    if (!nodes.empty() && (nodes.size() - 1) % std::max<size_t>(1, stride) != 0) add(nodes.back());
   }
   path.n = static_cast<int32_t>(path.x_m.size());
   publish("PATH", path);
@@ -241,6 +240,9 @@ void SlamPublisher::publish_status(const ParticleFilter& filter, const NodeCount
   st.map_version = map_version_;
   st.finished = finished;
   st.source = counters.source;
+  st.health = health_verdict_name(counters.health.verdict);
+  st.health_reasons = counters.health.reasons;
+  st.health_nreasons = static_cast<int32_t>(st.health_reasons.size());
   publish("STATUS", st);
 }
 

@@ -4,11 +4,14 @@
 // Channels (prefix PublishOptions::channel_prefix, "RBPF_" by default):
 //   POSE       rbpf_lcm.pose_estimate_t   after every filter update
 //   PARTICLES  rbpf_lcm.particle_cloud_t  after every filter update
-//   STATUS     rbpf_lcm.slam_status_t     after every filter update, and at the end
+//   STATUS     rbpf_lcm.slam_status_t     after every filter update, and at the end;
+//                                         with the run's health (NodeCounters::health)
 //   MAP_INFO   rbpf_lcm.map_info_t        every map_every_updates updates, then
 //   MAP_TILES  rbpf_lcm.map_tiles_t       that version's tiles: the changed ones, or
 //                                         all of them every keyframe_every_maps maps
-//   PATH       rbpf_lcm.path_t            with every map version
+//   PATH       rbpf_lcm.path_t            with every map version; each pose with its
+//                                         update number, so that a closure's nodes
+//                                         are drawn where the latest path has them
 //   LOOP_CLOSURE rbpf_lcm.loop_closure_t  each closure the back-end found (accepted
 //                                         or rejected), after that update's status;
 //                                         after a correction (the path moved, the
@@ -28,6 +31,7 @@
 #include "core/backend/loop_closer.h"
 #include "core/map/map_image.h"
 #include "core/filter/particle_filter.h"
+#include "core/health.h"
 #include "lcm/map_tiler.h"
 
 namespace lcm {
@@ -60,6 +64,7 @@ struct NodeCounters {
   double laser_time_offset_fit_s = 0.0;
   int64_t rss_bytes = 0;
   std::string source;
+  HealthReport health;  // the run's health so far (MappingSession)
 };
 
 struct ChannelTraffic {

@@ -1,6 +1,7 @@
 // run_summary_json on hand-made runs: the schema's keys, and the values it
 // derives (means, the closures' corrections, the rebuild time, the RSS trace's
-// updates, the LCM total) worked out by hand.
+// updates, the LCM total) worked out by hand; the health block's keys and
+// what it copies from the report.
 #include "app/run_summary.h"
 
 #include <cmath>
@@ -25,9 +26,9 @@ TEST(RunSummaryTest, AnEmptyRunHasEveryKeyButLcm) {
   run.config = {{"particles", 30}};
   const nlohmann::json j = run_summary_json(run);
   // nlohmann::json keeps an object's keys sorted: this is the file's order.
-  EXPECT_EQ(keys_of(j), (std::vector<std::string>{"config", "filter", "log", "loop_closure", "map_written", "memory",
-                                                   "memory_budget", "memory_trace", "out_of_memory", "refinement",
-                                                   "rss_trace", "save", "scans", "time_s", "update_ms"}));
+  EXPECT_EQ(keys_of(j), (std::vector<std::string>{"config", "filter", "health", "log", "loop_closure", "map_written",
+                                                   "memory", "memory_budget", "memory_trace", "out_of_memory",
+                                                   "refinement", "rss_trace", "save", "scans", "time_s", "update_ms"}));
   EXPECT_EQ(j["log"], "office.clf");
   EXPECT_EQ(j["config"], run.config);
   EXPECT_EQ(keys_of(j["scans"]), (std::vector<std::string>{"beams_hit", "lines", "odometry_jumps", "processed",
@@ -140,6 +141,49 @@ TEST(RunSummaryTest, TheOutcomeAndTheSave) {
   EXPECT_EQ(j["save"]["final"], true);
   EXPECT_NE(j.dump().find("\"seed\":18446744073709551615"), std::string::npos);
   EXPECT_EQ(j["memory_budget"]["budget_bytes"], 1048576);
+}
+
+TEST(RunSummaryTest, TheHealthBlockHasTheVerdictItsReasonsAndEveryCheck) {
+  RunSummary run;
+  run.filter.updates = 200;
+  run.filter.low_score_updates = 50;  // 25%: lost
+  run.filter.guard_lost = 4;          // 2%: degraded
+  run.filter.particle_updates = 6000;
+  run.loop.added_to_graph = 8;
+  run.loop.rejected_inconsistent = 1;
+  run.health = assess_health(health_inputs(run.filter, run.loop));
+  const nlohmann::json j = run_summary_json(run);
+  const nlohmann::json& h = j["health"];
+  EXPECT_EQ(keys_of(h), (std::vector<std::string>{"checks", "reasons", "verdict"}));
+  EXPECT_EQ(h["verdict"], "lost");
+  ASSERT_EQ(h["reasons"].size(), 2u);
+  EXPECT_EQ(h["reasons"][0], run.health.reasons[0]);
+  EXPECT_EQ(keys_of(h["checks"]),
+            (std::vector<std::string>{"guard_lost", "loop_inconsistent", "low_score", "no_motion", "tracker",
+                                      "unmatched"}));
+  const nlohmann::json& low = h["checks"]["low_score"];
+  EXPECT_EQ(keys_of(low), (std::vector<std::string>{"count", "degraded_at", "level", "lost_at", "of", "share"}));
+  EXPECT_EQ(low["count"], 50);
+  EXPECT_EQ(low["of"], 200);
+  EXPECT_DOUBLE_EQ(low["share"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(low["degraded_at"].get<double>(), HealthLimits::kLowScoreDegraded);
+  EXPECT_DOUBLE_EQ(low["lost_at"].get<double>(), HealthLimits::kLowScoreLost);
+  EXPECT_EQ(low["level"], "lost");
+  EXPECT_EQ(h["checks"]["guard_lost"]["level"], "degraded");
+  EXPECT_EQ(h["checks"]["loop_inconsistent"]["count"], 1);
+  EXPECT_EQ(h["checks"]["loop_inconsistent"]["of"], 8);
+  EXPECT_EQ(h["checks"]["loop_inconsistent"]["level"], "ok");  // one event: under the minimum
+  EXPECT_TRUE(h["checks"]["tracker"]["lost_at"].is_null());     // the tracker never calls a run lost
+  EXPECT_EQ(h["checks"]["tracker"]["of"], 0);
+  // The counters behind it are in their own blocks too.
+  EXPECT_EQ(j["filter"]["low_score_updates"], 50);
+  EXPECT_EQ(j["filter"]["particle_updates"], 6000);
+  EXPECT_EQ(j["loop_closure"]["added_to_graph"], 8);
+
+  run.health = assess_health(HealthInputs{});
+  EXPECT_EQ(run_summary_json(run)["health"]["verdict"], "ok");
+  EXPECT_TRUE(run_summary_json(run)["health"]["reasons"].empty());
+  EXPECT_TRUE(run_summary_json(run)["health"]["reasons"].is_array());
 }
 
 }  // namespace

@@ -38,6 +38,7 @@ rbpf_add_test(core_test LIBS rbpf_core SOURCES
   odometry/log_time_offset_test.cpp
   slam_config_test.cpp
   slam_pipeline_test.cpp
+  health_test.cpp
 )
 set_source_files_properties(common/parallel_for_test.cpp PROPERTIES COMPILE_OPTIONS "${RBPF_OPENMP_COMPILE_OPTIONS}")
 set_source_files_properties(matching/beam_score_test.cpp matching/beam_score_f32_test.cpp PROPERTIES

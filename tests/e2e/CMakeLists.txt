@@ -54,6 +54,12 @@ add_test(NAME lcm_e2e_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_e2e_test.sh ${cli_binary} ${carmen2lcm_binary}
                  ${RBPF_PYTHON} ${PROJECT_SOURCE_DIR}/tools/user/rbpf-monitor)
 set_tests_properties(lcm_e2e_test PROPERTIES LABELS "e2e;network" SKIP_RETURN_CODE 77 TIMEOUT 900)
+# The monitor's logic (closures drawn on the latest path, the health in the
+# status, bad messages) over LCM's in-process memq://: no network, no window.
+add_test(NAME monitor_test
+         COMMAND sh -c "[ -x \"$0\" ] || { echo \"SKIP: no $0 (run tools/setup-venv.sh)\"; exit 77; }; exec \"$0\" \"$@\""
+                 ${RBPF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/monitor_test.py ${PROJECT_SOURCE_DIR}/tools/user/rbpf-monitor)
+set_tests_properties(monitor_test PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
 add_test(NAME odometry_stream_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/odometry_stream_test.sh ${cli_binary} ${carmen2lcm_binary}
                  ${RBPF_PYTHON})

@@ -24,6 +24,17 @@ check "yaml names the pgm" contains "$tmp/out/map.yaml" 'image: map.pgm'
 check "eval exits 0" test $? -eq 0
 check "eval prints the translational error" contains "$tmp/eval.out" 'translational error'
 
+# The health signal: a clean run is ok and prints no warning; one whose
+# odometry never moves (simulate --odom none) is not, and says so on stderr.
+check "a clean run's health is ok" contains "$tmp/out/summary.json" '"verdict": "ok"'
+check "a clean run prints no health warning" test "$(grep -c 'the run looks' "$tmp/map.out")" -eq 0
+"$bin" simulate --out "$tmp/sim/still.clf" --duration 60 --odom none > /dev/null 2>&1
+"$bin" map "$tmp/sim/still.clf" --out "$tmp/still" --particles 8 --quiet > "$tmp/still.out" 2>&1
+check "map without odometry exits 0" test $? -eq 0
+check "a run without odometry is not ok" contains "$tmp/still/summary.json" '"verdict": "degraded"'
+check "... and map warns on stderr, naming the check" contains "$tmp/still.out" 'warning: the run looks degraded'
+check "... with the reason" contains "$tmp/still.out" 'the odometry never moved'
+
 # Same seed, same output; thread count does not matter.
 "$bin" map "$tmp/sim/office.clf" --out "$tmp/out1" --particles 8 --threads 1 --seed 3 --quiet
 check "1 and 2 threads give the same trajectory" cmp -s "$tmp/out/trajectory.txt" "$tmp/out1/trajectory.txt"

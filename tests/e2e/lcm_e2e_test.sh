@@ -8,7 +8,9 @@
 #      trajectory and map of `rbpf-slam map` on the log when nothing is dropped;
 #   4. --realtime paces the run by the log's timestamps;
 #   5. a run with loop closures: the monitor receives each one (and ignores a
-#      garbage LOOP_CLOSURE message), its map is still the node's.
+#      garbage LOOP_CLOSURE message), its map is still the node's;
+# and in 1 and 2 the monitor's final line names the health verdict that the
+# node's summary.json has.
 # Usage: lcm_e2e_test.sh RBPF_SLAM CARMEN2LCM PYTHON MONITOR
 # (the binaries may be qemu wrappers: the node then runs emulated, the monitor
 # and lcm-logplayer on the host). Exit 77 (skipped) without the Python tools.
@@ -43,6 +45,10 @@ for drop in 0 0.4; do
       cmp "$tmp/node$drop/map.pgm" "$tmp/mon$drop/map.pgm"
   check "monitor's map.yaml is the node's (drop $drop)" cmp "$tmp/node$drop/map.yaml" "$tmp/mon$drop/map.yaml"
   check "monitor wrote a snapshot (drop $drop)" test -s "$tmp/mon$drop.png"
+  verdict=$("$python" -c "import json, sys; print(json.load(open(sys.argv[1]))['health']['verdict'])" \
+      "$tmp/node$drop/summary.json")
+  check "monitor shows the run's health from the status ($verdict, drop $drop)" \
+      grep -q ", health $verdict\$" "$tmp/mon$drop.log"
 done
 check "tiles were dropped on purpose" grep -Eq ", [1-9][0-9]* dropped on purpose" "$tmp/mon0.4.log"
 check "summary.json counts the published bytes" grep -q '"RBPF_MAP_TILES"' "$tmp/node0/summary.json"

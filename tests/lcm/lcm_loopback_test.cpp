@@ -263,10 +263,33 @@ TEST(LcmLoopbackTest, LoopClosureThenKeyframeAndPath) {
   ASSERT_EQ(p.n, static_cast<int>(path.size()));
   EXPECT_EQ(p.x_m.back(), static_cast<float>(path.back()->pose.x));
   EXPECT_EQ(p.y_m.back(), static_cast<float>(path.back()->pose.y));
+  // Each pose with its update: a closure's nodes are found on the latest path.
+  ASSERT_EQ(p.update.size(), path.size());
+  for (size_t u = 0; u < path.size(); ++u) EXPECT_EQ(p.update[u], path[u]->update) << u;
+  EXPECT_EQ(p.update[static_cast<size_t>(c.anchor_update)], c.anchor_update);
+  EXPECT_EQ(p.x_m[static_cast<size_t>(c.anchor_update)], static_cast<float>(m.anchor_x_m));
   const auto st = rec.decode<rbpf_lcm::slam_status_t>(before + got.size() - 1);
   EXPECT_EQ(st.map_version, 2);
   EXPECT_FALSE(st.finished);
+  EXPECT_EQ(st.health, "ok");  // the counters' default: nothing judged
+  EXPECT_EQ(st.health_nreasons, 0);
   EXPECT_EQ(publisher.map_version(), 2);
+
+  // The status carries the health it is given, reasons and all.
+  HealthInputs lost;
+  lost.updates = 100;
+  lost.low_score_updates = 40;
+  lost.guard_lost = 3;
+  counters.health = assess_health(lost);
+  ASSERT_EQ(counters.health.reasons.size(), 2u);
+  before = rec.messages.size();
+  publisher.on_closures(filter, {}, true, counters);  // a correction alone: keyframe, path, status
+  drain();
+  ASSERT_EQ(rec.channels(before).back(), "RBPF_STATUS");
+  const auto st2 = rec.decode<rbpf_lcm::slam_status_t>(rec.messages.size() - 1);
+  EXPECT_EQ(st2.health, "lost");
+  ASSERT_EQ(st2.health_nreasons, 2);
+  EXPECT_EQ(st2.health_reasons, counters.health.reasons);
 
   const ChannelTraffic& t = publisher.traffic().at("RBPF_LOOP_CLOSURE");
   EXPECT_EQ(t.messages, 2u);

@@ -67,6 +67,7 @@ std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const 
     pending_->closure.accepted = confirmed;
     if (confirmed) {
       graph_.add(pending_->edge);
+      ++stats_.added_to_graph;
       ++stats_.accepted;
     } else {
       ++stats_.rejected_unconfirmed;
@@ -82,6 +83,7 @@ std::optional<std::vector<Pose2>> LoopCloser::on_update(const std::vector<const 
     return std::nullopt;
   }
   graph_.add(edge);
+  ++stats_.added_to_graph;
 
   std::optional<std::vector<Pose2>> poses = optimise(path).poses;
   if (!poses) {

@@ -60,6 +60,7 @@ struct LoopStats {
   size_t searches = 0;        // searches run (candidates were in a window)
   size_t found = 0;           // a pose scored >= loop_min_score
   size_t accepted = 0;
+  size_t added_to_graph = 0;  // taken into the pose graph; those pruned later count in rejected_inconsistent too
   size_t rejected_ambiguous = 0;     // a rival within the uniqueness ratio
   size_t rejected_inconsistent = 0;  // dropped after optimising (residual over the bound)
   size_t rejected_unconfirmed = 0;   // a large correction the next search did not repeat

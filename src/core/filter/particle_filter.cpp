@@ -266,11 +266,21 @@ void ParticleFilter::match_and_weigh(const ScanPoints& points, double turn_rate_
   }
   stats_.guard_searches += guard_due;
   stats_.guard_lost += guard_lost;
-  if (guard_.enabled()) {  // the typical score: the heaviest particle's (the first of equals)
+  stats_.particle_updates += outcomes.size();
+  // The health signal's count (read only): the update's best match, after the
+  // guard, against the typical score before this update.
+  double best_final = 0.0;
+  for (const Outcome& o : outcomes) best_final = std::max(best_final, o.match.score);
+  if (!points.matched.empty() &&
+      typical_score_.below(TrackingGuard::score_fraction(best_final, points), kLowScoreRatio))
+    ++stats_.low_score_updates;
+  if (!outcomes.empty()) {  // the typical score: the heaviest particle's (the first of equals)
     size_t best = 0;
     for (size_t i = 1; i < particles_.size(); ++i)
       if (particles_[i].log_weight > particles_[best].log_weight) best = i;
-    guard_.observe(TrackingGuard::score_fraction(outcomes[best].match.score, points));
+    const double best_fraction = TrackingGuard::score_fraction(outcomes[best].match.score, points);
+    typical_score_.observe(best_fraction);
+    if (guard_.enabled()) guard_.observe(best_fraction);
   }
   stats_.phases.matching_s += watch.seconds();
 }

@@ -33,6 +33,7 @@
 #include "core/filter/particle_filter_options.h"
 #include "core/trajectory/trajectory_interpolation.h"
 #include "core/matching/tracking_guard.h"
+#include "core/matching/typical_score.h"
 #include "core/trajectory/trajectory_tree.h"
 
 namespace rbpf {
@@ -76,6 +77,12 @@ struct FilterStats {
   size_t resamplings = 0;
   size_t rebases = 0;      // rebase() calls: loop-closure corrections and path-refinement rounds
   size_t unmatched = 0;    // particle updates where the score stayed <= minimum_score
+  size_t particle_updates = 0;   // particles matched, summed over the updates (unmatched's whole)
+  // Updates whose best match (the guard's search included) scored below
+  // ParticleFilter::kLowScoreRatio x the typical score per matched beam
+  // (TypicalScore, the same mean the guard uses), counted whether the guard is
+  // on or not; scans with no beam to match are not counted.
+  size_t low_score_updates = 0;
   size_t score_evaluations = 0;  // poses scored by the particles' climbs: the matching's cost, load-free
   size_t guard_searches = 0;         // updates where TrackingGuard searched
   size_t guard_lost = 0;             // ... and found the filter lost
@@ -160,6 +167,11 @@ class ParticleFilter {
   // Bytes the output map will need when rendered (kept free under a budget).
   size_t map_reserve_bytes() const;
   static constexpr int kMemoryTraceEvery = 25;
+  // An update's best match below this share of the typical score is counted
+  // in FilterStats::low_score_updates: at half, at least half the beams that
+  // usually land on mapped walls did not (the robot entered unmapped space,
+  // or no particle is where its map says); the guard's default trigger.
+  static constexpr double kLowScoreRatio = 0.5;
   int threads() const { return threads_; }
   int requested_particles() const { return config_.particles; }
 
@@ -184,6 +196,7 @@ class ParticleFilter {
   MotionModel motion_;
   ScanMatcher matcher_;
   TrackingGuard guard_;
+  TypicalScore typical_score_;  // for low_score_updates: observed at every update
   ProposalOptions proposal_;
   ParticleBudget budget_;
   int target_particles_;

@@ -53,7 +53,7 @@ double TrackingGuard::score_fraction(double score, const ScanPoints& scan) {
 bool TrackingGuard::due(double score_fraction, double turn_rate_rad_s) const {
   if (!enabled_) return false;
   if (turn_rate_rad_s_ > 0.0 && turn_rate_rad_s >= turn_rate_rad_s_) return true;
-  return observed_ > 0 && score_fraction < score_ratio_ * typical_;
+  return typical_.below(score_fraction, score_ratio_);
 }
 
 MatchResult TrackingGuard::search(const ScanMatcher& matcher, const GridMap& map, const Pose2& prediction,
@@ -90,12 +90,6 @@ MatchResult TrackingGuard::search(const ScanMatcher& matcher, const GridMap& map
 
 bool TrackingGuard::beats(double climb_score, double search_score) const {
   return search_score > (1.0 + min_gain_) * climb_score;
-}
-
-void TrackingGuard::observe(double best_score_fraction) {
-  constexpr double kAlpha = 0.05;  // ~20 updates
-  typical_ = observed_ == 0 ? best_score_fraction : (1.0 - kAlpha) * typical_ + kAlpha * best_score_fraction;
-  ++observed_;
 }
 
 }  // namespace rbpf

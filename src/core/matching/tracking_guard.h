@@ -32,6 +32,7 @@
 #include "core/common/pose.h"
 #include "core/matching/scan_matcher.h"
 #include "core/map/scan_points.h"
+#include "core/matching/typical_score.h"
 
 namespace rbpf {
 
@@ -81,16 +82,15 @@ class TrackingGuard {
   bool beats(double climb_score, double search_score) const;
 
   // After an update: the best particle's score fraction joins the typical one
-  // (an exponential mean over about the last 20 updates).
-  void observe(double best_score_fraction);
-  double typical_score_fraction() const { return typical_; }
+  // (TypicalScore: an exponential mean over about the last 20 updates).
+  void observe(double best_score_fraction) { typical_.observe(best_score_fraction); }
+  double typical_score_fraction() const { return typical_.value(); }
 
  private:
   bool enabled_;
   double score_ratio_, turn_rate_rad_s_, linear_m_, angular_rad_, range_m_, min_gain_;
   double resolution_m_;
-  double typical_ = 0.0;
-  int observed_ = 0;
+  TypicalScore typical_;
 };
 
 }  // namespace rbpf

@@ -462,6 +462,42 @@ TEST(ParticleFilterTest, MapReserveFollowsTheRenderedGrid) {
   EXPECT_LE(reserve, 1.5 * grid_bytes + 10.0 * static_cast<double>(f.memory().trajectory_bytes));
 }
 
+// The straight run with the odometry's frame turned by `jump_rad` about the
+// pose of scan `at` from that scan on: the odometry reports a turn the robot
+// did not make (slip), every later increment right again. Scan `at` is an
+// update (linear_update_m: every 5th scan).
+std::vector<LaserScan> run_with_heading_jump(int n, int at, double jump_rad) {
+  std::vector<LaserScan> scans = straight_run(n);
+  const Pose2 pivot = scans[static_cast<size_t>(at)].odometry;
+  const Pose2 frame = compose(compose(pivot, Pose2{0.0, 0.0, jump_rad}), inverse(pivot));
+  for (size_t k = static_cast<size_t>(at); k < scans.size(); ++k) scans[k].odometry = compose(frame, scans[k].odometry);
+  return scans;
+}
+
+TEST(ParticleFilterTest, LowScoreUpdatesCountTheBestMatchFarBelowTypicalWithTheGuardOnOrOff) {
+  SlamConfig c = small_config();
+  c.srr = c.srt = c.str = c.stt = 0.0;  // the jump alone moves the particles off
+  {
+    ParticleFilter clean(c);
+    for (const LaserScan& s : straight_run(26)) clean.process(s);
+    EXPECT_EQ(6u, clean.stats().updates);
+    EXPECT_EQ(0u, clean.stats().low_score_updates);
+    EXPECT_EQ(0u, clean.stats().unmatched);
+    EXPECT_EQ(6u * 8u - 8u, clean.stats().particle_updates);  // the first update initialises, matches nothing
+  }
+  const std::vector<LaserScan> scans = run_with_heading_jump(26, 10, 40.0 * kPi / 180.0);
+  c.tracking_guard = false;
+  ParticleFilter off(c);
+  for (const LaserScan& s : scans) off.process(s);
+  EXPECT_GE(off.stats().low_score_updates, 1u);  // the update at the jump; later ones on a bent map may too
+  EXPECT_EQ(0u, off.stats().guard_lost);
+  c.tracking_guard = true;
+  ParticleFilter on(c);
+  for (const LaserScan& s : scans) on.process(s);
+  EXPECT_EQ(1u, on.stats().guard_lost);
+  EXPECT_EQ(0u, on.stats().low_score_updates);  // the guard's pose matched: not low
+}
+
 TEST(ParticleFilterTest, NoBudgetNoChanges) {
   SlamConfig c = small_config();
   ParticleFilter f(c);
