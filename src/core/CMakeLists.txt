@@ -23,6 +23,7 @@ add_library(rbpf_core STATIC
   odometry/corrected_odometry.cpp
   odometry/scan_pairing.cpp
   odometry/log_time_offset.cpp
+  odometry/scan_tracker.cpp
   backend/closure_search.cpp
   backend/closure_graph.cpp
   backend/loop_closer.cpp

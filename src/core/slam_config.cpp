@@ -102,6 +102,14 @@ const std::vector<ConfigField>& config_fields() {
       {"guard_max_range_m", &S::guard_max_range_m, "guard: scan points searched up to [m]", above(0, "> 0 m"), kNone},
       {"guard_min_gain", &S::guard_min_gain, "guard: taken when it beats the climb by this share",
        closed(0, 10, "in [0, 10]"), kNone},
+      // --- per-scan tracker (ScanTrackerOptions)
+      {"scan_tracker", &S::scan_tracker, "match every scan and give the filter the laser-corrected odometry", kNone, 0},
+      {"tracker_degeneracy_ratio", &S::tracker_degeneracy_ratio,
+       "tracker: keep the odometry along directions curved below this x the largest", closed(0, 1, "in [0, 1]"), kNone},
+      {"tracker_disagreement_m", &S::tracker_disagreement_m, "tracker: a correction above this disagrees [m]",
+       above(0, "> 0 m"), kNone},
+      {"tracker_disagreement_rad", &S::tracker_disagreement_rad, "tracker: a correction above this disagrees [rad]",
+       above(0, "> 0 rad"), kNone},
       // --- loop closure (LoopClosureOptions)
       {"loop_closure", &S::loop_closure, "search loop closures and optimise the best path", kNone, 0},
       {"loop_min_travel_m", &S::loop_min_travel_m, "closures reach back at least this travel [m]",

@@ -20,10 +20,15 @@
 #include "core/backend/path_refinement.h"
 #include "core/filter/particle_filter_options.h"
 #include "core/odometry/log_time_offset.h"
+#include "core/odometry/scan_tracker.h"
 
 namespace rbpf {
 
-struct SlamConfig : ParticleFilterOptions, LoopClosureOptions, PathRefinementOptions, LaserTimeOffsetOptions {
+struct SlamConfig : ParticleFilterOptions,
+                    ScanTrackerOptions,
+                    LoopClosureOptions,
+                    PathRefinementOptions,
+                    LaserTimeOffsetOptions {
   // Returns one message per bad value ("particles must be in [1, 100000], got 0"); empty if valid.
   std::vector<std::string> validate() const;
 };

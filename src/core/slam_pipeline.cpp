@@ -8,12 +8,23 @@
 namespace rbpf {
 
 SlamPipeline::SlamPipeline(const SlamConfig& config)
-    : config_(config), filter_(config), loops_(config, config, config, config) {}
+    : config_(config), filter_(config), tracker_(config, config), loops_(config, config, config, config) {}
 
 bool SlamPipeline::process(const LaserScan& scan) {
   corrected_ = false;
   const Stopwatch watch;
-  if (!filter_.process(scan)) return false;
+  bool updated = false;
+  if (config_.scan_tracker) {
+    LaserScan tracked = scan;
+    const bool has_map = !filter_.particles().empty();
+    const size_t best = has_map ? filter_.best_index() : 0;
+    tracked.odometry = tracker_.track(scan, has_map ? &filter_.particles()[best].map : nullptr,
+                                      has_map ? filter_.current_pose(best) : Pose2{});
+    updated = filter_.process(tracked);
+  } else {
+    updated = filter_.process(scan);
+  }
+  if (!updated) return false;
   if (config_.loop_closure && !filter_.particles().empty()) {
     const std::vector<const TrajectoryNode*> path = filter_.best_path();
     if (const auto poses = loops_.on_update(path)) {

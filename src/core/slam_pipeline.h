@@ -1,5 +1,7 @@
-// SlamPipeline: what `map` and `live` drive, one scan at a time: the particle
-// filter (the local estimate) and, after each of its updates, the loop-closing
+// SlamPipeline: what `map` and `live` drive, one scan at a time: with
+// scan_tracker, the per-scan tracker (ScanTracker), whose corrected odometry
+// the filter takes in place of the scan's; the particle filter (the local
+// estimate) and, after each of its updates, the loop-closing
 // back-end (LoopCloser), whose corrections the filter goes on from
 // (ParticleFilter::rebase); at the end of the run, the path refinement
 // (path_refinement.h). No I/O, no printing: the app layer turns what it
@@ -11,6 +13,7 @@
 #include "core/backend/loop_closer.h"
 #include "core/backend/path_refinement.h"
 #include "core/filter/particle_filter.h"
+#include "core/odometry/scan_tracker.h"
 #include "core/slam_config.h"
 
 namespace rbpf {
@@ -42,12 +45,14 @@ class SlamPipeline {
   const ParticleFilter& filter() const { return filter_; }
   ParticleFilter& filter() { return filter_; }
   const LoopCloser& loop_closer() const { return loops_; }
+  const ScanTracker& tracker() const { return tracker_; }
   // Closures found since the last call (accepted or rejected), for publishing.
   std::vector<LoopClosure> take_new_closures() { return loops_.take_new_closures(); }
 
  private:
   SlamConfig config_;
   ParticleFilter filter_;
+  ScanTracker tracker_;
   LoopCloser loops_;
   bool corrected_ = false;
   double max_update_s_ = 0.0;

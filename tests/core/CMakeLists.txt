@@ -36,6 +36,7 @@ rbpf_add_test(core_test LIBS rbpf_core SOURCES
   odometry/corrected_odometry_test.cpp
   odometry/scan_pairing_test.cpp
   odometry/log_time_offset_test.cpp
+  odometry/scan_tracker_test.cpp
   slam_config_test.cpp
   slam_pipeline_test.cpp
   health_test.cpp

@@ -149,6 +149,9 @@ class ParticleFilter {
   double weight_gain() const;
   // The particle with the highest lineage likelihood (GMapping's best particle).
   size_t best_index() const;
+  // A particle's pose after the latest scan: its pose at its last update
+  // moved by the odometry since, without the sampled noise.
+  Pose2 current_pose(size_t particle) const { return odometry_prediction(particles_[particle]); }
   // The best particle's path: one node per update, root first (lineage());
   // empty without particles.
   std::vector<const TrajectoryNode*> best_path() const;

@@ -1,0 +1,123 @@
+// ScanTracker: the laser's correction of the odometry at every scan, between
+// the filter's updates (docs/design/tracker.md).
+//
+// Between two updates the filter moves its particles by the odometry alone,
+// for up to linear_update_m or angular_update_rad. Odometry that runs ahead of
+// the laser, under-reports a fast turn or slips then carries every motion
+// sample out of the climb's basin by the next update, and the filter loses
+// track inside one loop, where no loop closure can repair it. The tracker
+// matches every scan on the best particle's map near the robot (the part
+// Cartographer's real-time correlative matcher plays in front of its local
+// optimisation, Hess et al. 2016) and gives the filter the laser-corrected
+// increment in place of the wheels':
+//   predict:    x̂_t = x_{t-1} ⊕ u_t, x_{t-1} the best particle's pose after
+//               the previous scan and u_t the odometry's increment since it;
+//   match:      the filter's climb (ScanMatcher::match) from x̂_t; when its
+//               score per matched beam falls far below the typical one
+//               (TrackingGuard::due), the guard's wide correlative search, taken
+//               only when it beats the climb (TrackingGuard::beats); no match
+//               (score <= minimum_score) keeps x̂_t;
+//   degeneracy: the score's curvature in translation at the match (central
+//               differences one map cell apart); along an eigen-direction whose
+//               curvature is below tracker_degeneracy_ratio times the largest
+//               (a corridor along its length), or in both where none is
+//               positive, the prediction's translation is kept and only the
+//               well-constrained part of the correction applied (the
+//               "solution remapping" of Zhang, Kaess and Singh 2016);
+//   output:     û_t = x_{t-1}⁻¹ ⊕ x_t and the corrected odometry
+//               c_t = c_{t-1} ⊕ û_t, which the filter takes as the scan's
+//               odometry (its motion model then samples around û_t).
+// Laser-only: while the odometry has not moved since the first scan (a log
+// without odometry, `simulate --odom none`), u_t is the previous corrected
+// increment scaled to this scan's interval (constant velocity), and the
+// degenerate directions keep that prediction.
+// A step longer than max_odometry_jump_m is passed on unmatched: the filter
+// takes it as a discontinuity. Deterministic and serial: one climb and eight
+// scores per scan, a guard search only where the climb is lost.
+#pragma once
+
+#include <cstddef>
+
+#include "core/common/laser_scan.h"
+#include "core/common/pose.h"
+#include "core/filter/particle_filter_options.h"
+#include "core/map/grid_map.h"
+#include "core/map/scan_points.h"
+#include "core/matching/scan_matcher.h"
+#include "core/matching/tracking_guard.h"
+
+namespace rbpf {
+
+// The tracker's parameters, the only copy of their defaults.
+struct ScanTrackerOptions {
+  bool scan_tracker = true;
+  // A translation direction whose score curvature is below this fraction of
+  // the largest is degenerate: the laser cannot tell the position along it.
+  // Two parallel walls give along-corridor curvature from noise alone, a few
+  // percent of the across-corridor one; a corner gives comparable curvatures.
+  double tracker_degeneracy_ratio = 0.1;
+  // A scan whose correction (û_t against u_t) exceeds either counts as a
+  // disagreement with the odometry (reported, never acted on): a correction
+  // of a map cell or two is the match's own jitter.
+  double tracker_disagreement_m = 0.1;
+  double tracker_disagreement_rad = 0.05;
+};
+
+struct TrackerStats {
+  size_t scans = 0;          // scans tracked (matched against a map)
+  size_t unmatched = 0;      // ... whose climb matched nothing: the prediction kept
+  size_t searches = 0;       // ... where the guard searched
+  size_t searches_taken = 0; // ... and its pose was taken
+  size_t degenerate = 0;     // ... where a translation direction kept the prediction
+  size_t disagreements = 0;  // ... whose correction exceeded tracker_disagreement_m or _rad
+  size_t passed_on = 0;      // scans passed on untracked (first scan, no map, jump, bad input)
+  bool laser_only = false;   // the odometry never moved: constant-velocity prediction
+  double max_correction_m = 0.0;
+  double max_correction_rad = 0.0;
+};
+
+// The score curvature at a pose: the 2x2 Hessian in translation (world frame).
+struct TranslationCurvature {
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+};
+
+class ScanTracker {
+ public:
+  ScanTracker(const ScanTrackerOptions& options, const ParticleFilterOptions& filter);
+
+  // The corrected odometry c_t for `scan`. `map` is the best particle's map
+  // and `previous_pose` its pose after the previous scan (ignored on the first
+  // scan; nullptr: nothing to match on, the step is passed on). A scan that
+  // scan_input_problem() rejects gets its own odometry back and leaves the
+  // tracker as it was (the filter drops it).
+  Pose2 track(const LaserScan& scan, const GridMap* map, const Pose2& previous_pose);
+
+  const TrackerStats& stats() const { return stats_; }
+
+  // -H of `matcher`'s score at `pose` (central differences `step_m` apart).
+  static TranslationCurvature curvature(const ScanMatcher& matcher, const GridMap& map, const Pose2& pose,
+                                        const ScanPoints& scan, double step_m);
+  // `correction` (x, y of match - prediction) with its components along the
+  // degenerate eigen-directions of `c` removed.
+  static Pose2 keep_constrained(const Pose2& correction, const TranslationCurvature& c, double ratio);
+
+ private:
+  Pose2 pass_on(const LaserScan& scan, const Pose2& step);
+
+  ScanTrackerOptions options_;
+  SensorOptions sensor_;
+  MapOptions map_options_;
+  double max_jump_m_, minimum_score_;
+  ScanMatcher matcher_;
+  TrackingGuard guard_;
+  TrackerStats stats_;
+
+  bool started_ = false;
+  Pose2 first_odometry_;  // raw, of the first scan: laser-only until the odometry leaves it
+  Pose2 last_raw_;        // raw odometry of the previous scan
+  Pose2 last_output_;     // c_{t-1}
+  Pose2 last_step_;       // û_{t-1}
+  double last_time_s_ = 0.0, last_dt_s_ = 0.0;
+};
+
+}  // namespace rbpf

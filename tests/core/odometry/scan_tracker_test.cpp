@@ -1,0 +1,230 @@
+// ScanTracker on hand-built worlds whose map holds exactly their walls (each
+// sampled every 5 cm into a 5 cm grid) and whose scans are ray cast from known
+// poses (a 180-degree laser, one beam per degree, 30 m). The "filter" is
+// perfect: each scan is tracked from the true pose of the one before, so
+// whatever the tracker adds to the odometry must be the laser's correction.
+#include "core/odometry/scan_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "core/slam_config.h"
+
+namespace rbpf {
+namespace {
+
+constexpr double kDeg = kPi / 180.0;
+
+void expect_same(const Pose2& a, const Pose2& b) {
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.theta, b.theta);
+}
+
+struct Segment {
+  double x0, y0, x1, y1;
+};
+
+struct World {
+  std::vector<Segment> walls;
+  GridMap map{0.05};
+
+  explicit World(std::vector<Segment> w) : walls(std::move(w)) {
+    for (const Segment& s : walls) {
+      const int n = static_cast<int>(std::hypot(s.x1 - s.x0, s.y1 - s.y0) / 0.05);
+      for (int i = 0; i <= n; ++i) {
+        const double f = static_cast<double>(i) / n;
+        map.add_endpoint(s.x0 + f * (s.x1 - s.x0), s.y0 + f * (s.y1 - s.y0));
+      }
+    }
+  }
+
+  // Distance along the ray from (x, y) at angle a to the nearest wall; 50 m
+  // (the sensor's "no return") beyond 30 m.
+  double range(double x, double y, double a) const {
+    const double dx = std::cos(a), dy = std::sin(a);
+    double best = std::numeric_limits<double>::infinity();
+    for (const Segment& s : walls) {
+      const double ex = s.x1 - s.x0, ey = s.y1 - s.y0;
+      const double den = dx * ey - dy * ex;
+      if (std::fabs(den) < 1e-12) continue;
+      const double t = ((s.x0 - x) * ey - (s.y0 - y) * ex) / den;  // along the ray
+      const double u = ((s.x0 - x) * dy - (s.y0 - y) * dx) / den;  // along the wall
+      if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
+    }
+    return best <= 30.0 ? best : 50.0;
+  }
+
+  // The scan seen from `truth`, carrying `odometry`.
+  LaserScan scan(const Pose2& truth, const Pose2& odometry, double time_s) const {
+    LaserScan s;
+    s.timestamp_s = time_s;
+    s.odometry = odometry;
+    s.start_angle_rad = -kPi / 2;
+    s.angle_increment_rad = kDeg;
+    for (int i = 0; i <= 180; ++i)
+      s.ranges_m.push_back(static_cast<float>(range(truth.x, truth.y, truth.theta + s.start_angle_rad + i * kDeg)));
+    return s;
+  }
+};
+
+// An irregular room, 12 m x 9 m, with a pillar and a recess: no symmetry.
+World room() {
+  return World({{0, 0, 12, 0}, {12, 0, 12, 5}, {12, 5, 10, 5}, {10, 5, 10, 9}, {10, 9, 0, 9}, {0, 9, 0, 6},
+                {0, 6, -1.5, 6}, {-1.5, 6, -1.5, 3}, {-1.5, 3, 0, 3}, {0, 3, 0, 0}, {4, 3, 5, 3}, {5, 3, 5, 4},
+                {5, 4, 4, 4}, {4, 4, 4, 3}});
+}
+
+// Feeds `truths` with odometry `odometry[k]`, each tracked from the true
+// previous pose; returns the tracker's outputs.
+std::vector<Pose2> track_all(ScanTracker& tracker, const World& world, const std::vector<Pose2>& truths,
+                             const std::vector<Pose2>& odometry) {
+  std::vector<Pose2> out;
+  for (size_t k = 0; k < truths.size(); ++k)
+    out.push_back(tracker.track(world.scan(truths[k], odometry[k], 0.1 * static_cast<double>(k)), &world.map,
+                                k > 0 ? truths[k - 1] : truths[0]));
+  return out;
+}
+
+// Eight scans driving along +x with exact odometry (they set the typical
+// score), then a turn of 60 degrees that the wheels report as 60 - lost_deg,
+// with `slip_m` of sideways slip unreported; returns the tracker's last step.
+Pose2 last_step_after_a_lossy_turn(ScanTracker& tracker, double lost_deg, double slip_m) {
+  const World world = room();
+  std::vector<Pose2> truths, odometry;
+  for (int k = 0; k < 8; ++k) truths.push_back({5.5 + 0.05 * k, 6.0, 0.0});
+  odometry = truths;
+  const Pose2 turned{truths.back().x, truths.back().y + slip_m, 60.0 * kDeg};
+  truths.push_back(turned);
+  odometry.push_back({turned.x, turned.y - slip_m, (60.0 - lost_deg) * kDeg});
+  const std::vector<Pose2> out = track_all(tracker, world, truths, odometry);
+  return between(out[out.size() - 2], out.back());
+}
+
+TEST(ScanTrackerTest, RecoversATwentyFiveDegreeRotationErrorInAHandBuiltRoom) {
+  SlamConfig config;
+  ScanTracker tracker(config, config);
+  const Pose2 step = last_step_after_a_lossy_turn(tracker, 25.0, 0.0);
+  EXPECT_NEAR(60.0, step.theta / kDeg, 0.5);
+  EXPECT_NEAR(0.0, std::hypot(step.x, step.y), 0.02);
+  EXPECT_EQ(1u, tracker.stats().disagreements);
+  EXPECT_FALSE(tracker.stats().laser_only);
+}
+
+// 50 degrees and 0.3 m lost: beyond the climb's reach, within the guard's window.
+TEST(ScanTrackerTest, ALossBeyondTheClimbsReachIsFoundByTheGuardsSearch) {
+  SlamConfig config;
+  ScanTracker tracker(config, config);
+  const Pose2 step = last_step_after_a_lossy_turn(tracker, 50.0, 0.3);
+  EXPECT_NEAR(60.0, step.theta / kDeg, 0.5);
+  EXPECT_NEAR(0.3, step.y, 0.02);
+  EXPECT_EQ(1u, tracker.stats().searches_taken);
+  // Without the guard the climb stops short.
+  config.tracking_guard = false;
+  ScanTracker climb_only(config, config);
+  EXPECT_GT(std::fabs(60.0 - last_step_after_a_lossy_turn(climb_only, 50.0, 0.3).theta / kDeg), 5.0);
+}
+
+TEST(ScanTrackerTest, KeepsTheOdometryAlongAFeaturelessCorridorAndCorrectsAcrossIt) {
+  // Two walls 2 m apart and 200 m long: within 30 m no beam sees an end.
+  const World world({{-100, -1, 100, -1}, {-100, 1, 100, 1}});
+  SlamConfig config;
+  ScanTracker tracker(config, config);
+  // The robot drives 0.3 m per scan along the corridor's axis; the odometry
+  // says 0.4 m and drifts 4 cm towards a wall per scan.
+  std::vector<Pose2> truths, odometry;
+  for (int k = 0; k < 5; ++k) {
+    truths.push_back({0.3 * k, 0.0, 0.0});
+    odometry.push_back({0.4 * k, 0.04 * k, 0.0});
+  }
+  const std::vector<Pose2> out = track_all(tracker, world, truths, odometry);
+  for (size_t k = 1; k < out.size(); ++k) {
+    const Pose2 step = between(out[k - 1], out[k]);
+    EXPECT_NEAR(0.4, step.x, 0.005) << "along the corridor the odometry's, at scan " << k;
+    // Across it the laser's: from the true previous pose (on the axis) back to the axis.
+    EXPECT_NEAR(0.0, step.y, 0.01) << "across the corridor the laser's, at scan " << k;
+  }
+  EXPECT_EQ(4u, tracker.stats().degenerate);
+}
+
+TEST(ScanTrackerTest, WithoutOdometryTracksAtConstantVelocity) {
+  const World world = room();
+  SlamConfig config;
+  ScanTracker tracker(config, config);
+  // The odometry never moves; the robot drives an arc, 0.08 m and 2 degrees per scan.
+  std::vector<Pose2> truths;
+  Pose2 x{3.0, 6.0, 0.0};
+  for (int k = 0; k < 20; ++k) {
+    truths.push_back(x);
+    x = compose(x, {0.08, 0.0, 2.0 * kDeg});
+  }
+  const std::vector<Pose2> odometry(truths.size(), Pose2{1.0, 2.0, 0.5});
+  const std::vector<Pose2> out = track_all(tracker, world, truths, odometry);
+  EXPECT_TRUE(tracker.stats().laser_only);
+  for (size_t k = 1; k < out.size(); ++k) {
+    const Pose2 step = between(out[k - 1], out[k]), truth = between(truths[k - 1], truths[k]);
+    EXPECT_NEAR(truth.x, step.x, 0.01) << k;
+    EXPECT_NEAR(truth.y, step.y, 0.01) << k;
+    EXPECT_NEAR(truth.theta, step.theta, 0.5 * kDeg) << k;
+  }
+}
+
+TEST(ScanTrackerTest, PassesOnTheFirstScanAJumpAndScansWithoutAMap) {
+  const World world = room();
+  SlamConfig config;
+  config.max_odometry_jump_m = 1.0;
+  ScanTracker tracker(config, config);
+  const Pose2 a{3.0, 6.0, 0.0}, b{3.1, 6.0, 0.0};
+  expect_same(a, tracker.track(world.scan(a, a, 0.0), &world.map, a));
+  // 5 m in one scan: a discontinuity, handed on as it came.
+  const Pose2 far{8.1, 6.0, 0.0};
+  expect_same(far, tracker.track(world.scan(b, far, 0.1), &world.map, a));
+  // No map: the odometry's step, untouched.
+  const Pose2 next = tracker.track(world.scan(b, {8.2, 6.0, 0.0}, 0.2), nullptr, b);
+  EXPECT_NEAR(8.2, next.x, 1e-12);
+  EXPECT_EQ(3u, tracker.stats().passed_on);
+  EXPECT_EQ(0u, tracker.stats().scans);
+}
+
+TEST(ScanTrackerTest, AScanTheFilterRejectsLeavesTheTrackerAsItWas) {
+  const World world = room();
+  SlamConfig config;
+  ScanTracker tracker(config, config);
+  const Pose2 a{3.0, 6.0, 0.0};
+  tracker.track(world.scan(a, a, 0.0), &world.map, a);
+  LaserScan bad = world.scan(a, {std::nan(""), 6.0, 0.0}, 0.1);
+  const Pose2 back = tracker.track(bad, &world.map, a);
+  EXPECT_TRUE(std::isnan(back.x));
+  EXPECT_EQ(0u, tracker.stats().scans);
+  const Pose2 b{3.1, 6.0, 0.0};
+  const Pose2 out = tracker.track(world.scan(b, b, 0.2), &world.map, a);
+  EXPECT_NEAR(b.x, out.x, 0.01);
+  EXPECT_EQ(1u, tracker.stats().scans);
+}
+
+TEST(ScanTrackerTest, KeepConstrainedRemovesOnlyTheFlatDirections) {
+  const Pose2 d{0.3, -0.2, 0.1};
+  // A corner: both directions curved alike; all of the correction stays.
+  Pose2 kept = ScanTracker::keep_constrained(d, {10.0, 0.0, 8.0}, 0.1);
+  EXPECT_DOUBLE_EQ(0.3, kept.x);
+  EXPECT_DOUBLE_EQ(-0.2, kept.y);
+  // A corridor along y (walls at constant x): y is flat, only x stays.
+  kept = ScanTracker::keep_constrained(d, {10.0, 0.0, 0.5}, 0.1);
+  EXPECT_NEAR(0.3, kept.x, 1e-12);
+  EXPECT_NEAR(0.0, kept.y, 1e-12);
+  // A corridor along the diagonal x = y: the correction's part along (1, 1) / √2 goes.
+  kept = ScanTracker::keep_constrained(d, {5.0, -5.0, 5.0}, 0.1);  // eigenvalues 0 along (1, 1), 10 along (1, -1)
+  EXPECT_NEAR(0.25, kept.x, 1e-12);
+  EXPECT_NEAR(-0.25, kept.y, 1e-12);
+  // Nothing curved (open space, or the match sits on no optimum): nothing stays.
+  kept = ScanTracker::keep_constrained(d, {0.0, 0.0, 0.0}, 0.1);
+  EXPECT_EQ(0.0, kept.x);
+  EXPECT_EQ(0.0, kept.y);
+  EXPECT_DOUBLE_EQ(0.1, kept.theta);  // the rotation is never touched
+}
+
+}  // namespace
+}  // namespace rbpf
