@@ -104,8 +104,6 @@ const std::vector<ConfigField>& config_fields() {
        closed(0, 10, "in [0, 10]"), kNone},
       // --- per-scan tracker (ScanTrackerOptions)
       {"scan_tracker", &S::scan_tracker, "match every scan and give the filter the laser-corrected odometry", kNone, 0},
-      {"tracker_degeneracy_ratio", &S::tracker_degeneracy_ratio,
-       "tracker: keep the odometry along directions curved below this x the largest", closed(0, 1, "in [0, 1]"), kNone},
       {"tracker_disagreement_m", &S::tracker_disagreement_m, "tracker: a correction above this disagrees [m]",
        above(0, "> 0 m"), kNone},
       {"tracker_disagreement_rad", &S::tracker_disagreement_rad, "tracker: a correction above this disagrees [rad]",

@@ -3,9 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 namespace rbpf {
+namespace {
+
+// Floors of the odometry's deviations: standing still, the odometry is
+// trusted to a millimetre and a milliradian, not infinitely.
+constexpr double kFloor_m = 0.001;
+constexpr double kFloor_rad = 0.001;
+
+}  // namespace
 
 ScanTracker::ScanTracker(const ScanTrackerOptions& options, const ParticleFilterOptions& filter)
     : options_(options),
@@ -14,7 +24,8 @@ ScanTracker::ScanTracker(const ScanTrackerOptions& options, const ParticleFilter
       max_jump_m_(filter.max_odometry_jump_m),
       minimum_score_(filter.minimum_score),
       matcher_(filter),
-      guard_(filter, filter, filter) {}
+      guard_(filter, filter, filter),
+      motion_(filter) {}
 
 Pose2 ScanTracker::pass_on(const LaserScan& scan, const Pose2& step) {
   ++stats_.passed_on;
@@ -65,11 +76,28 @@ Pose2 ScanTracker::track(const LaserScan& scan, const GridMap* map, const Pose2&
   Pose2 tracked = predicted;
   if (m.score > minimum_score_) {
     guard_.observe(TrackingGuard::score_fraction(m.score, points));
-    const TranslationCurvature c = curvature(matcher_, *map, m.pose, points, map_options_.delta_m);
-    const Pose2 correction{m.pose.x - predicted.x, m.pose.y - predicted.y, 0.0};
-    const Pose2 kept = keep_constrained(correction, c, options_.tracker_degeneracy_ratio);
-    if (kept.x != correction.x || kept.y != correction.y) ++stats_.degenerate;
-    tracked = {predicted.x + kept.x, predicted.y + kept.y, m.pose.theta};
+    // The angular step moves the farthest matched point by one cell.
+    double reach_m = 1.0;
+    for (const BeamPoint& q : points.matched)
+      reach_m = std::max(reach_m, std::hypot(q.x + points.laser_offset.x, q.y + points.laser_offset.y));
+    const Eigen::Matrix3d information =
+        match_information(matcher_, *map, m.pose, points, map_options_.delta_m, map_options_.delta_m / reach_m);
+    Eigen::Matrix3d prior = uninformative();
+    if (!laser_only) {
+      // The motion model's deviations of u_t, in the frame of x_{t-1}, floored
+      // so that standing still still leaves Σ invertible.
+      const MotionSigma sd = motion_.sigma(raw_step);
+      const double sx = std::max(sd.x, kFloor_m), sy = std::max(sd.y, kFloor_m), st = std::max(sd.theta, kFloor_rad);
+      const double c = std::cos(previous_pose.theta), s = std::sin(previous_pose.theta);
+      Eigen::Matrix2d rot;
+      rot << c, -s, s, c;
+      prior.setZero();
+      prior.topLeftCorner<2, 2>() = rot * Eigen::Vector2d(sx * sx, sy * sy).asDiagonal() * rot.transpose();
+      prior(2, 2) = st * st;
+    }
+    bool gated = false;
+    tracked = fuse(predicted, prior, m.pose, information, &gated);
+    stats_.odometry_faults += gated && !laser_only;
   } else {
     ++stats_.unmatched;
   }
@@ -89,32 +117,43 @@ Pose2 ScanTracker::track(const LaserScan& scan, const GridMap* map, const Pose2&
   return last_output_;
 }
 
-TranslationCurvature ScanTracker::curvature(const ScanMatcher& matcher, const GridMap& map, const Pose2& pose,
-                                            const ScanPoints& scan, double step_m) {
-  auto s = [&](int i, int j) {
-    return matcher.score(map, {pose.x + i * step_m, pose.y + j * step_m, pose.theta}, scan);
+Eigen::Matrix3d ScanTracker::uninformative() { return Eigen::Vector3d(1.0, 1.0, 1.0).asDiagonal(); }
+
+Eigen::Matrix3d ScanTracker::match_information(const ScanMatcher& matcher, const GridMap& map, const Pose2& pose,
+                                               const ScanPoints& scan, double step_m, double step_rad) {
+  auto l = [&](double dx, double dy, double dt) {
+    return matcher.score_and_likelihood(map, {pose.x + dx, pose.y + dy, pose.theta + dt}, scan).log_likelihood;
   };
-  const double s0 = s(0, 0), h2 = step_m * step_m;
-  TranslationCurvature c;
-  c.xx = -(s(1, 0) - 2.0 * s0 + s(-1, 0)) / h2;
-  c.yy = -(s(0, 1) - 2.0 * s0 + s(0, -1)) / h2;
-  c.xy = -(s(1, 1) - s(1, -1) - s(-1, 1) + s(-1, -1)) / (4.0 * h2);
-  return c;
+  const double l0 = l(0.0, 0.0, 0.0), h = step_m, h2 = step_m * step_m;
+  // Translation: the 2x2 Hessian, its negative curvatures clipped.
+  Eigen::Matrix2d hessian;
+  hessian(0, 0) = (l(h, 0.0, 0.0) - 2.0 * l0 + l(-h, 0.0, 0.0)) / h2;
+  hessian(1, 1) = (l(0.0, h, 0.0) - 2.0 * l0 + l(0.0, -h, 0.0)) / h2;
+  hessian(0, 1) = hessian(1, 0) = (l(h, h, 0.0) - l(h, -h, 0.0) - l(-h, h, 0.0) + l(-h, -h, 0.0)) / (4.0 * h2);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(-hessian);
+  const Eigen::Vector2d curvature = eig.eigenvalues().cwiseMax(0.0);
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  information.topLeftCorner<2, 2>() = eig.eigenvectors() * curvature.asDiagonal() * eig.eigenvectors().transpose();
+  // Rotation on its own: its cross terms with translation would take a step
+  // that moves the far points by several cells, off the likelihood's kernel.
+  information(2, 2) = std::max(0.0, -(l(0.0, 0.0, step_rad) - 2.0 * l0 + l(0.0, 0.0, -step_rad)) / (step_rad * step_rad));
+  return information;
 }
 
-Pose2 ScanTracker::keep_constrained(const Pose2& correction, const TranslationCurvature& c, double ratio) {
-  Eigen::Matrix2d a;
-  a << c.xx, c.xy, c.xy, c.yy;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(a);  // eigenvalues ascending
-  const double largest = eig.eigenvalues()(1);
-  Eigen::Vector2d d(correction.x, correction.y);
-  if (!(largest > 0.0)) return {0.0, 0.0, correction.theta};
-  for (int k = 0; k < 2; ++k) {
-    if (eig.eigenvalues()(k) >= ratio * largest) continue;
-    const Eigen::Vector2d e = eig.eigenvectors().col(k);
-    d -= d.dot(e) * e;
-  }
-  return {d.x(), d.y(), correction.theta};
+Pose2 ScanTracker::fuse(const Pose2& predicted, const Eigen::Matrix3d& prior_covariance, const Pose2& matched,
+                        const Eigen::Matrix3d& information, bool* gated) {
+  const Eigen::Vector3d d(matched.x - predicted.x, matched.y - predicted.y,
+                          normalize_angle(matched.theta - predicted.theta));
+  // The disagreement's squared Mahalanobis distance under Σ + I⁻¹ (a
+  // direction without information adds an uncertainty of 1e6, i.e. none).
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(information);
+  const Eigen::Vector3d inverse_curvature = eig.eigenvalues().cwiseMax(1e-6).cwiseInverse();
+  const Eigen::Matrix3d match_covariance = eig.eigenvectors() * inverse_curvature.asDiagonal() * eig.eigenvectors().transpose();
+  const bool fault = d.dot((prior_covariance + match_covariance).ldlt().solve(d)) > kGate;
+  if (gated != nullptr) *gated = fault;
+  const Eigen::Matrix3d prior_information = (fault ? uninformative() : prior_covariance).inverse();
+  const Eigen::Vector3d step = (prior_information + information).ldlt().solve(information * d);
+  return {predicted.x + step.x(), predicted.y + step.y(), normalize_angle(predicted.theta + step.z())};
 }
 
 }  // namespace rbpf

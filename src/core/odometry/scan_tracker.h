@@ -17,29 +17,36 @@
 //               (TrackingGuard::due), the guard's wide correlative search, taken
 //               only when it beats the climb (TrackingGuard::beats); no match
 //               (score <= minimum_score) keeps x̂_t;
-//   degeneracy: the score's curvature in translation at the match (central
-//               differences one map cell apart); along an eigen-direction whose
-//               curvature is below tracker_degeneracy_ratio times the largest
-//               (a corridor along its length), or in both where none is
-//               positive, the prediction's translation is kept and only the
-//               well-constrained part of the correction applied (the
-//               "solution remapping" of Zhang, Kaess and Singh 2016);
-//   output:     û_t = x_{t-1}⁻¹ ⊕ x_t and the corrected odometry
-//               c_t = c_{t-1} ⊕ û_t, which the filter takes as the scan's
-//               odometry (its motion model then samples around û_t).
+//   fuse:       the two estimates of x_t weighed by what each knows: the
+//               prediction's covariance Σ is the motion model's for u_t
+//               (motion_model.h, the noise the filter samples), the match's
+//               information I is the observation log-likelihood's curvature at
+//               the match (central differences), so
+//                   x_t = x̂_t + (Σ⁻¹ + I)⁻¹ I (x_m - x̂_t).
+//               Along a direction the laser cannot tell (a corridor along its
+//               length: I has no curvature there) the odometry is kept; where
+//               the odometry's increment is small and good, the match's jitter
+//               barely moves it; where the two disagree beyond what Σ and I⁻¹
+//               allow (a squared Mahalanobis distance above the χ² 99% point
+//               of 3 degrees of freedom), the odometry is the fault (slip, a
+//               lost turn, latency) and Σ is taken as uninformative, so the
+//               laser decides wherever it can;
 // Laser-only: while the odometry has not moved since the first scan (a log
 // without odometry, `simulate --odom none`), u_t is the previous corrected
-// increment scaled to this scan's interval (constant velocity), and the
-// degenerate directions keep that prediction.
+// increment scaled to this scan's interval (constant velocity), with the
+// uninformative Σ: the degenerate directions keep that prediction.
 // A step longer than max_odometry_jump_m is passed on unmatched: the filter
-// takes it as a discontinuity. Deterministic and serial: one climb and eight
-// scores per scan, a guard search only where the climb is lost.
+// takes it as a discontinuity. Deterministic and serial: one climb and 12
+// likelihood evaluations per scan, a guard search only where the climb is lost.
 #pragma once
 
 #include <cstddef>
 
+#include <Eigen/Core>
+
 #include "core/common/laser_scan.h"
 #include "core/common/pose.h"
+#include "core/filter/motion_model.h"
 #include "core/filter/particle_filter_options.h"
 #include "core/map/grid_map.h"
 #include "core/map/scan_points.h"
@@ -51,11 +58,6 @@ namespace rbpf {
 // The tracker's parameters, the only copy of their defaults.
 struct ScanTrackerOptions {
   bool scan_tracker = true;
-  // A translation direction whose score curvature is below this fraction of
-  // the largest is degenerate: the laser cannot tell the position along it.
-  // Two parallel walls give along-corridor curvature from noise alone, a few
-  // percent of the across-corridor one; a corner gives comparable curvatures.
-  double tracker_degeneracy_ratio = 0.1;
   // A scan whose correction (û_t against u_t) exceeds either counts as a
   // disagreement with the odometry (reported, never acted on): a correction
   // of a map cell or two is the match's own jitter.
@@ -68,17 +70,12 @@ struct TrackerStats {
   size_t unmatched = 0;      // ... whose climb matched nothing: the prediction kept
   size_t searches = 0;       // ... where the guard searched
   size_t searches_taken = 0; // ... and its pose was taken
-  size_t degenerate = 0;     // ... where a translation direction kept the prediction
+  size_t odometry_faults = 0;  // ... where the odometry disagreed beyond its noise (Σ uninformative)
   size_t disagreements = 0;  // ... whose correction exceeded tracker_disagreement_m or _rad
   size_t passed_on = 0;      // scans passed on untracked (first scan, no map, jump, bad input)
   bool laser_only = false;   // the odometry never moved: constant-velocity prediction
   double max_correction_m = 0.0;
   double max_correction_rad = 0.0;
-};
-
-// The score curvature at a pose: the 2x2 Hessian in translation (world frame).
-struct TranslationCurvature {
-  double xx = 0.0, xy = 0.0, yy = 0.0;
 };
 
 class ScanTracker {
@@ -94,12 +91,21 @@ class ScanTracker {
 
   const TrackerStats& stats() const { return stats_; }
 
-  // -H of `matcher`'s score at `pose` (central differences `step_m` apart).
-  static TranslationCurvature curvature(const ScanMatcher& matcher, const GridMap& map, const Pose2& pose,
-                                        const ScanPoints& scan, double step_m);
-  // `correction` (x, y of match - prediction) with its components along the
-  // degenerate eigen-directions of `c` removed.
-  static Pose2 keep_constrained(const Pose2& correction, const TranslationCurvature& c, double ratio);
+  // I: minus the Hessian of log p(z | m, x) at `pose`, by central
+  // differences: in translation the 2x2 block `step_m` apart, in rotation
+  // the diagonal alone `step_rad` apart (no cross terms); negative
+  // curvatures (no information) clipped to 0.
+  static Eigen::Matrix3d match_information(const ScanMatcher& matcher, const GridMap& map, const Pose2& pose,
+                                           const ScanPoints& scan, double step_m, double step_rad);
+  // x̂ + (Σ⁻¹ + I)⁻¹ I (x_m - x̂), Σ positive definite; `gated` (optional)
+  // says whether the disagreement exceeded the χ² gate, in which case Σ was
+  // replaced by the uninformative one.
+  static Pose2 fuse(const Pose2& predicted, const Eigen::Matrix3d& prior_covariance, const Pose2& matched,
+                    const Eigen::Matrix3d& information, bool* gated = nullptr);
+  // The uninformative prior: 1 m and 1 rad standard deviations.
+  static Eigen::Matrix3d uninformative();
+  // The χ² 99% point of 3 degrees of freedom.
+  static constexpr double kGate = 11.345;
 
  private:
   Pose2 pass_on(const LaserScan& scan, const Pose2& step);
@@ -110,6 +116,7 @@ class ScanTracker {
   double max_jump_m_, minimum_score_;
   ScanMatcher matcher_;
   TrackingGuard guard_;
+  MotionModel motion_;
   TrackerStats stats_;
 
   bool started_ = false;

@@ -128,26 +128,41 @@ TEST(ScanTrackerTest, ALossBeyondTheClimbsReachIsFoundByTheGuardsSearch) {
   EXPECT_GT(std::fabs(60.0 - last_step_after_a_lossy_turn(climb_only, 50.0, 0.3).theta / kDeg), 5.0);
 }
 
-TEST(ScanTrackerTest, KeepsTheOdometryAlongAFeaturelessCorridorAndCorrectsAcrossIt) {
-  // Two walls 2 m apart and 200 m long: within 30 m no beam sees an end.
+// A corridor 2 m wide and 200 m long (within 30 m no beam sees an end); the
+// robot drives 0.3 m per scan along its axis, the odometry says 0.4 m and a
+// drift of `drift_m` per scan towards a wall. Returns the tracker's steps.
+std::vector<Pose2> corridor_steps(ScanTracker& tracker, double drift_m) {
   const World world({{-100, -1, 100, -1}, {-100, 1, 100, 1}});
-  SlamConfig config;
-  ScanTracker tracker(config, config);
-  // The robot drives 0.3 m per scan along the corridor's axis; the odometry
-  // says 0.4 m and drifts 4 cm towards a wall per scan.
   std::vector<Pose2> truths, odometry;
   for (int k = 0; k < 5; ++k) {
     truths.push_back({0.3 * k, 0.0, 0.0});
-    odometry.push_back({0.4 * k, 0.04 * k, 0.0});
+    odometry.push_back({0.4 * k, drift_m * k, 0.0});
   }
   const std::vector<Pose2> out = track_all(tracker, world, truths, odometry);
-  for (size_t k = 1; k < out.size(); ++k) {
-    const Pose2 step = between(out[k - 1], out[k]);
-    EXPECT_NEAR(0.4, step.x, 0.005) << "along the corridor the odometry's, at scan " << k;
-    // Across it the laser's: from the true previous pose (on the axis) back to the axis.
-    EXPECT_NEAR(0.0, step.y, 0.01) << "across the corridor the laser's, at scan " << k;
+  std::vector<Pose2> steps;
+  for (size_t k = 1; k < out.size(); ++k) steps.push_back(between(out[k - 1], out[k]));
+  return steps;
+}
+
+TEST(ScanTrackerTest, KeepsTheOdometryAlongAFeaturelessCorridor) {
+  SlamConfig config;
+  ScanTracker tracker(config, config);
+  // A drift the odometry's noise allows: the laser pulls the step towards the
+  // axis by its share of the information, the odometry keeps the rest.
+  for (const Pose2& step : corridor_steps(tracker, 0.04)) {
+    EXPECT_NEAR(0.4, step.x, 0.005) << "along the corridor: the odometry's";
+    EXPECT_LT(step.y, 0.03) << "across: pulled towards the axis";
+    EXPECT_GT(step.y, 0.0);
   }
-  EXPECT_EQ(4u, tracker.stats().degenerate);
+  EXPECT_EQ(0u, tracker.stats().odometry_faults);
+  // A drift far beyond that noise: the odometry is at fault, the laser
+  // decides across the corridor; along it there is still nothing but the odometry.
+  ScanTracker faulted(config, config);
+  for (const Pose2& step : corridor_steps(faulted, 0.15)) {
+    EXPECT_NEAR(0.4, step.x, 0.005);
+    EXPECT_NEAR(0.0, step.y, 0.01);
+  }
+  EXPECT_EQ(4u, faulted.stats().odometry_faults);
 }
 
 TEST(ScanTrackerTest, WithoutOdometryTracksAtConstantVelocity) {
@@ -205,25 +220,33 @@ TEST(ScanTrackerTest, AScanTheFilterRejectsLeavesTheTrackerAsItWas) {
   EXPECT_EQ(1u, tracker.stats().scans);
 }
 
-TEST(ScanTrackerTest, KeepConstrainedRemovesOnlyTheFlatDirections) {
-  const Pose2 d{0.3, -0.2, 0.1};
-  // A corner: both directions curved alike; all of the correction stays.
-  Pose2 kept = ScanTracker::keep_constrained(d, {10.0, 0.0, 8.0}, 0.1);
-  EXPECT_DOUBLE_EQ(0.3, kept.x);
-  EXPECT_DOUBLE_EQ(-0.2, kept.y);
-  // A corridor along y (walls at constant x): y is flat, only x stays.
-  kept = ScanTracker::keep_constrained(d, {10.0, 0.0, 0.5}, 0.1);
-  EXPECT_NEAR(0.3, kept.x, 1e-12);
-  EXPECT_NEAR(0.0, kept.y, 1e-12);
-  // A corridor along the diagonal x = y: the correction's part along (1, 1) / √2 goes.
-  kept = ScanTracker::keep_constrained(d, {5.0, -5.0, 5.0}, 0.1);  // eigenvalues 0 along (1, 1), 10 along (1, -1)
-  EXPECT_NEAR(0.25, kept.x, 1e-12);
-  EXPECT_NEAR(-0.25, kept.y, 1e-12);
-  // Nothing curved (open space, or the match sits on no optimum): nothing stays.
-  kept = ScanTracker::keep_constrained(d, {0.0, 0.0, 0.0}, 0.1);
-  EXPECT_EQ(0.0, kept.x);
-  EXPECT_EQ(0.0, kept.y);
-  EXPECT_DOUBLE_EQ(0.1, kept.theta);  // the rotation is never touched
+// fuse() on numbers worked out by hand: Σ = diag(σ²), I diagonal, so each
+// axis is x̂ + I / (1/σ² + I) d.
+TEST(ScanTrackerTest, FuseWeighsEachAxisByWhatEachSideKnows) {
+  const Pose2 predicted{1.0, 2.0, 0.5}, matched{1.02, 1.96, 0.51};  // d = (0.02, -0.04, 0.01)
+  const Eigen::Matrix3d prior = Eigen::Vector3d(0.01 * 0.01, 0.02 * 0.02, 0.01 * 0.01).asDiagonal();
+  // x: the laser knows as much as the odometry (1e4 each): half the way.
+  // y: the laser knows nothing (a corridor along y): the odometry's.
+  // θ: the laser knows 99 times more: 99% of the way.
+  const Eigen::Matrix3d information = Eigen::Vector3d(1e4, 0.0, 99e4).asDiagonal();
+  bool gated = true;
+  const Pose2 x = ScanTracker::fuse(predicted, prior, matched, information, &gated);
+  EXPECT_FALSE(gated);
+  EXPECT_NEAR(1.01, x.x, 1e-12);
+  EXPECT_NEAR(2.0, x.y, 1e-12);
+  EXPECT_NEAR(0.5099, x.theta, 1e-12);
+}
+
+TEST(ScanTrackerTest, FuseTakesTheLaserWhereTheOdometryDisagreesBeyondItsNoise) {
+  const Pose2 predicted{1.0, 2.0, 0.5}, matched{1.0, 2.0, 0.9};  // 0.4 rad: 40 σ of the odometry
+  const Eigen::Matrix3d prior = Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal();
+  const Eigen::Matrix3d information = Eigen::Vector3d(1e4, 1e4, 1e6).asDiagonal();
+  bool gated = false;
+  const Pose2 x = ScanTracker::fuse(predicted, prior, matched, information, &gated);
+  EXPECT_TRUE(gated);
+  // Against the uninformative prior (1 rad²) the laser's 1e6 decides: 1 - 1e-6 of the way.
+  EXPECT_NEAR(0.9, x.theta, 1e-6);
+  EXPECT_NEAR(1.0, x.x, 1e-12);
 }
 
 }  // namespace
