@@ -46,7 +46,10 @@ NodeCounters MappingSession::with_rss(NodeCounters counters) const {
 }
 
 HealthReport MappingSession::health() const {
-  return assess_health(health_inputs(pipeline_.filter().stats(), pipeline_.loop_closer().stats()));
+  HealthInputs in = health_inputs(pipeline_.filter().stats(), pipeline_.loop_closer().stats());
+  in.tracker_scans = pipeline_.tracker().stats().scans;
+  in.tracker_corrections = pipeline_.tracker().stats().disagreements;
+  return assess_health(in);
 }
 
 bool MappingSession::process(const LaserScan& scan, NodeCounters counters) {
@@ -104,6 +107,8 @@ RunSummary MappingSession::run_summary(const nlohmann::json& source_summary, dou
   r.seed = config_.seed;
   r.memory_budget_bytes = config_.memory_budget_bytes;
   r.max_update_with_loop_closure_s = pipeline_.max_update_s();
+  r.tracker_enabled = config_.scan_tracker;
+  r.tracker = pipeline_.tracker().stats();
   r.loop_closure_enabled = config_.loop_closure;
   r.loop = pipeline_.loop_closer().stats();
   r.closures = pipeline_.loop_closer().closures();

@@ -48,6 +48,13 @@ nlohmann::json run_summary_json(const RunSummary& run) {
                  {"map_update", s.phases.map_update_s}};
   const LoopStats& ls = run.loop;
   const RefinementStats& refinement = run.refinement;
+  const TrackerStats& t = run.tracker;
+  j["tracker"] = {{"enabled", run.tracker_enabled}, {"scans", t.scans}, {"unmatched", t.unmatched},
+                  {"searches", t.searches}, {"searches_taken", t.searches_taken},
+                  {"odometry_faults", t.odometry_faults}, {"disagreements", t.disagreements},
+                  {"passed_on", t.passed_on}, {"laser_only", t.laser_only},
+                  {"max_correction_m", t.max_correction_m}, {"max_correction_rad", t.max_correction_rad},
+                  {"time_s", t.time_s}};
   j["loop_closure"] = {{"enabled", run.loop_closure_enabled},
                        {"searches", ls.searches},
                        {"found", ls.found},

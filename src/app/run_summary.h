@@ -4,7 +4,7 @@
 // members are copies of the pipeline's counters, so the JSON depends on
 // nothing but them. run_summary_json() lays them out under the top-level
 // keys log, scans (the source's counts, with the filter's added), filter,
-// time_s, loop_closure, refinement, update_ms, memory, memory_budget,
+// time_s, tracker, loop_closure, refinement, update_ms, memory, memory_budget,
 // memory_trace, rss_trace, lcm (only when published), out_of_memory,
 // map_written, save, health (core/health.h: the verdict, its reasons and
 // every check's numbers) and config.
@@ -22,6 +22,7 @@
 #include "core/backend/path_refinement.h"
 #include "core/filter/memory_account.h"
 #include "core/filter/particle_filter.h"
+#include "core/odometry/scan_tracker.h"
 #include "core/health.h"
 #include "lcm/slam_publisher.h"
 
@@ -39,6 +40,9 @@ struct RunSummary {
   uint64_t seed = 0;
   uint64_t memory_budget_bytes = 0;
   double max_update_with_loop_closure_s = 0.0;  // the pipeline's longest update, back-end included
+  // The per-scan tracker (scan_tracker).
+  bool tracker_enabled = false;
+  TrackerStats tracker;
   // The back-end.
   bool loop_closure_enabled = false;
   LoopStats loop;

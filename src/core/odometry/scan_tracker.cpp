@@ -25,7 +25,8 @@ ScanTracker::ScanTracker(const ScanTrackerOptions& options, const ParticleFilter
       minimum_score_(filter.minimum_score),
       matcher_(filter),
       guard_(filter, filter, filter),
-      motion_(filter) {}
+      motion_(filter),
+      likelihood_gain_(1.0 / (filter.ogain * (filter.ogain_particles > 0 ? filter.ogain_particles : filter.particles))) {}
 
 Pose2 ScanTracker::pass_on(const LaserScan& scan, const Pose2& step) {
   ++stats_.passed_on;
@@ -60,6 +61,7 @@ Pose2 ScanTracker::track(const LaserScan& scan, const GridMap* map, const Pose2&
   last_dt_s_ = dt_s;
   if (map == nullptr || std::hypot(raw_step.x, raw_step.y) > max_jump_m_) return pass_on(scan, raw_step);
 
+  const Stopwatch watch;
   const ScanPoints points = make_scan_points(scan, sensor_, map_options_);
   const Pose2 predicted = compose(previous_pose, step);
   MatchResult m = matcher_.match(*map, predicted, points);
@@ -81,7 +83,7 @@ Pose2 ScanTracker::track(const LaserScan& scan, const GridMap* map, const Pose2&
     for (const BeamPoint& q : points.matched)
       reach_m = std::max(reach_m, std::hypot(q.x + points.laser_offset.x, q.y + points.laser_offset.y));
     const Eigen::Matrix3d information =
-        match_information(matcher_, *map, m.pose, points, map_options_.delta_m, map_options_.delta_m / reach_m);
+        likelihood_gain_ * match_information(matcher_, *map, m.pose, points, map_options_.delta_m, map_options_.delta_m / reach_m);
     Eigen::Matrix3d prior = uninformative();
     if (!laser_only) {
       // The motion model's deviations of u_t, in the frame of x_{t-1}, floored
@@ -114,6 +116,7 @@ Pose2 ScanTracker::track(const LaserScan& scan, const GridMap* map, const Pose2&
   last_output_ = compose(last_output_, corrected_step);
   last_step_ = corrected_step;
   last_raw_ = scan.odometry;
+  stats_.time_s += watch.seconds();
   return last_output_;
 }
 

@@ -20,14 +20,18 @@
 //   fuse:       the two estimates of x_t weighed by what each knows: the
 //               prediction's covariance Σ is the motion model's for u_t
 //               (motion_model.h, the noise the filter samples), the match's
-//               information I is the observation log-likelihood's curvature at
-//               the match (central differences), so
+//               information I the curvature at the match (central
+//               differences) of the observation log-likelihood as the
+//               filter's weights believe it (times the weight gain
+//               1 / (ogain ogain_particles): the beams are far from
+//               independent, and the gain is the filter's own measure of how
+//               far), so
 //                   x_t = x̂_t + (Σ⁻¹ + I)⁻¹ I (x_m - x̂_t).
 //               Along a direction the laser cannot tell (a corridor along its
 //               length: I has no curvature there) the odometry is kept; where
 //               the odometry's increment is small and good, the match's jitter
 //               barely moves it; where the two disagree beyond what Σ and I⁻¹
-//               allow (a squared Mahalanobis distance above the χ² 99% point
+//               allow (a squared Mahalanobis distance above the χ² 95% point
 //               of 3 degrees of freedom), the odometry is the fault (slip, a
 //               lost turn, latency) and Σ is taken as uninformative, so the
 //               laser decides wherever it can;
@@ -45,6 +49,7 @@
 #include <Eigen/Core>
 
 #include "core/common/laser_scan.h"
+#include "core/common/stopwatch.h"
 #include "core/common/pose.h"
 #include "core/filter/motion_model.h"
 #include "core/filter/particle_filter_options.h"
@@ -76,6 +81,7 @@ struct TrackerStats {
   bool laser_only = false;   // the odometry never moved: constant-velocity prediction
   double max_correction_m = 0.0;
   double max_correction_rad = 0.0;
+  double time_s = 0.0;       // wall-clock seconds in track()
 };
 
 class ScanTracker {
@@ -104,8 +110,8 @@ class ScanTracker {
                     const Eigen::Matrix3d& information, bool* gated = nullptr);
   // The uninformative prior: 1 m and 1 rad standard deviations.
   static Eigen::Matrix3d uninformative();
-  // The χ² 99% point of 3 degrees of freedom.
-  static constexpr double kGate = 11.345;
+  // The χ² 95% point of 3 degrees of freedom.
+  static constexpr double kGate = 7.815;
 
  private:
   Pose2 pass_on(const LaserScan& scan, const Pose2& step);
@@ -117,6 +123,7 @@ class ScanTracker {
   ScanMatcher matcher_;
   TrackingGuard guard_;
   MotionModel motion_;
+  double likelihood_gain_;  // the filter's weight gain (ParticleFilter::weight_gain at N = particles)
   TrackerStats stats_;
 
   bool started_ = false;
