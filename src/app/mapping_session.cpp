@@ -54,15 +54,16 @@ HealthReport MappingSession::health() const {
 
 bool MappingSession::process(const LaserScan& scan, NodeCounters counters) {
   if (!out_of_memory_.empty()) throw std::logic_error("MappingSession::process after running out of memory");
+  ++scans_offered_;
   try {
     process_scan(scan, counters);
   } catch (const std::bad_alloc&) {
-    // In the filter's update, or in what follows it here (the publisher
+    // In the tracker, the filter's update, or in what follows it here (the publisher
     // renders the best map). Nothing in this handler allocates; what the
     // other particles held makes room for rendering the best one's map in
     // finish().
     char what[kOutOfMemoryTextBytes];
-    std::snprintf(what, sizeof what, "scan %zu (%zu particles, RSS %.0f MiB)", pipeline_.filter().stats().scans,
+    std::snprintf(what, sizeof what, "scan %zu (%zu particles, RSS %.0f MiB)", scans_offered_,
                   pipeline_.filter().particles().size(), static_cast<double>(current_rss_bytes()) / 1048576.0);
     out_of_memory_.assign(what);
     pipeline_.filter().keep_only_best();

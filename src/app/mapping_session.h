@@ -83,6 +83,7 @@ class MappingSession {
   std::unique_ptr<SlamPublisher> publisher_;
   std::string source_;
   Stopwatch run_watch_;  // since the session began
+  size_t scans_offered_ = 0;  // process() calls: the scan an out-of-memory names
   size_t changes_seen_ = 0;
   size_t updates_seen_ = 0;
   std::vector<size_t> rss_trace_;  // RSS at each memory-trace sample

@@ -28,7 +28,7 @@ TEST(RunSummaryTest, AnEmptyRunHasEveryKeyButLcm) {
   // nlohmann::json keeps an object's keys sorted: this is the file's order.
   EXPECT_EQ(keys_of(j), (std::vector<std::string>{"config", "filter", "health", "log", "loop_closure", "map_written",
                                                    "memory", "memory_budget", "memory_trace", "out_of_memory",
-                                                   "refinement", "rss_trace", "save", "scans", "time_s", "update_ms"}));
+                                                   "refinement", "rss_trace", "save", "scans", "time_s", "tracker", "update_ms"}));
   EXPECT_EQ(j["log"], "office.clf");
   EXPECT_EQ(j["config"], run.config);
   EXPECT_EQ(keys_of(j["scans"]), (std::vector<std::string>{"beams_hit", "lines", "odometry_jumps", "processed",

@@ -24,14 +24,23 @@ check "yaml names the pgm" contains "$tmp/out/map.yaml" 'image: map.pgm'
 check "eval exits 0" test $? -eq 0
 check "eval prints the translational error" contains "$tmp/eval.out" 'translational error'
 
-# The health signal: a clean run is ok and prints no warning; one whose
-# odometry never moves (simulate --odom none) is not, and says so on stderr.
+# The health signal: a clean run is ok and prints no warning. A log whose
+# odometry never moves (simulate --odom none) is mapped by the per-scan
+# tracker as laser-only odometry, and says so in summary.json; without the
+# tracker the filter never moves, and the run says it is degraded.
 check "a clean run's health is ok" contains "$tmp/out/summary.json" '"verdict": "ok"'
 check "a clean run prints no health warning" test "$(grep -c 'the run looks' "$tmp/map.out")" -eq 0
 "$bin" simulate --out "$tmp/sim/still.clf" --duration 60 --odom none > /dev/null 2>&1
-"$bin" map "$tmp/sim/still.clf" --out "$tmp/still" --particles 8 --quiet > "$tmp/still.out" 2>&1
+"$bin" map "$tmp/sim/still.clf" --out "$tmp/laser" --particles 8 --quiet > "$tmp/laser.out" 2>&1
 check "map without odometry exits 0" test $? -eq 0
-check "a run without odometry is not ok" contains "$tmp/still/summary.json" '"verdict": "degraded"'
+check "... the tracker is the odometry" contains "$tmp/laser/summary.json" '"laser_only": true'
+check "... and the run is ok" contains "$tmp/laser/summary.json" '"verdict": "ok"'
+"$bin" eval --relations "$tmp/sim/still.relations" "$tmp/laser/trajectory.txt" --json "$tmp/laser.eval.json" > /dev/null 2>&1
+check "... and maps the lap within 0.1 m" \
+  test "$(python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['trans_m']['mean'] < 0.1)" "$tmp/laser.eval.json")" = True
+"$bin" map "$tmp/sim/still.clf" --out "$tmp/still" --particles 8 --quiet --set scan_tracker=false > "$tmp/still.out" 2>&1
+check "map without odometry or tracker exits 0" test $? -eq 0
+check "... is not ok" contains "$tmp/still/summary.json" '"verdict": "degraded"'
 check "... and map warns on stderr, naming the check" contains "$tmp/still.out" 'warning: the run looks degraded'
 check "... with the reason" contains "$tmp/still.out" 'the odometry never moved'
 

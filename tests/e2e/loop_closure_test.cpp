@@ -92,7 +92,10 @@ TEST(LoopClosure, AFastTurnThatLosesTwentyDegreesStaysRight) {
 // update (55 deg and 0.35 m on simulator seed 2), beyond any climb. The local
 // guard (TrackingGuard) finds the best climb far below the typical score,
 // searches ±0.5 m, ±57 deg around each particle's odometry prediction, and the
-// map stays right; without it the map bends from that turn on.
+// map stays right; without it the map bends from that turn on. This is the
+// filter's own defence, so the per-scan tracker (which matches every scan of
+// the turn and leaves the filter no loss to find) is off here; the last test
+// shows the tracker alone.
 TEST(LoopClosure, AFastTurnThatLosesSixtyDegreesStaysRightOnlyWithTheLocalGuard) {
   for (uint64_t seed : {1, 2, 3}) {
     test::TempDir dir;
@@ -101,27 +104,51 @@ TEST(LoopClosure, AFastTurnThatLosesSixtyDegreesStaysRightOnlyWithTheLocalGuard)
     sim.duration_s = 150.0;
     sim.turn_loss_deg = 60.0;
     simulate(sim, dir.file("t.clf"), dir.file("t.gt.txt"), dir.file("t.relations"));
-    const test::PipelineResult on = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), config(true, 1));
+    SlamConfig guarded = config(true, 1);
+    guarded.scan_tracker = false;
+    const test::PipelineResult on = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), guarded);
     std::printf("60 deg loss, simulator seed %llu: with the guard %.4f m (%zu searches, %zu particle poses moved)\n",
                 static_cast<unsigned long long>(seed), on.eval.trans_m.mean, on.stats.guard_searches,
                 on.stats.guard_particles_moved);
     EXPECT_LT(on.eval.trans_m.mean, 0.05) << "seed " << seed;  // measured 0.030, 0.028, 0.029
     EXPECT_GE(on.stats.guard_lost, 1u);
     if (seed != 1) continue;
-    SlamConfig no_guard = config(true, 1);
+    SlamConfig no_guard = guarded;
     no_guard.tracking_guard = false;
     const test::PipelineResult off = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), no_guard);
     std::printf("60 deg loss, simulator seed 1: without the guard %.4f m\n", off.eval.trans_m.mean);
     EXPECT_GT(off.eval.trans_m.mean, 0.1);  // measured 0.139 (seeds 2, 3: 0.155, 0.195)
     EXPECT_EQ(0u, off.stats.guard_searches);
     // The guard's searches run over particles in parallel: the same result on 3 threads.
-    const test::PipelineResult three = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), config(true, 3));
+    SlamConfig guarded_three = guarded;
+    guarded_three.threads = 3;
+    const test::PipelineResult three = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), guarded_three);
     ASSERT_EQ(on.trajectory.size(), three.trajectory.size());
     for (size_t i = 0; i < on.trajectory.size(); ++i) {
       ASSERT_EQ(on.trajectory[i].pose.x, three.trajectory[i].pose.x) << "scan " << i;
       ASSERT_EQ(on.trajectory[i].pose.theta, three.trajectory[i].pose.theta) << "scan " << i;
     }
   }
+}
+
+// The same 60 degrees lost, with the per-scan tracker (the defaults): each
+// scan of the turn is matched as it comes, so every one brings back its own
+// few degrees, within the climb's reach, and the filter never sees the loss:
+// no guard search is needed, by the filter or by the tracker.
+TEST(LoopClosure, AFastTurnThatLosesSixtyDegreesIsTakenBackScanByScanByTheTracker) {
+  test::TempDir dir;
+  SimulatorOptions sim;
+  sim.seed = 1;
+  sim.duration_s = 150.0;
+  sim.turn_loss_deg = 60.0;
+  simulate(sim, dir.file("t.clf"), dir.file("t.gt.txt"), dir.file("t.relations"));
+  SlamConfig tracked = config(true, 1);
+  tracked.tracking_guard = false;
+  ASSERT_TRUE(tracked.scan_tracker);
+  const test::PipelineResult r = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), tracked);
+  std::printf("60 deg loss, simulator seed 1: the tracker without any guard %.4f m\n", r.eval.trans_m.mean);
+  EXPECT_LT(r.eval.trans_m.mean, 0.05);  // without tracker or guard: > 0.1 (the test above)
+  EXPECT_EQ(0u, r.stats.guard_searches);
 }
 
 }  // namespace

@@ -69,7 +69,6 @@ for tag in bias0.002 bias0.001 odom-none; do
   check "$tag: ratio to the fault-free cell and its bound ($expect)" \
     grep -q "^| office | [a-z-]* | [^|]* | [^|]* | 0-1 | $(cell_stats "$S/office-$tag-seed0" "$S/office-$tag-seed1") | $expect |" "$tmp/R.md"
 done
-check "no odometry fails its bound today (a bound that can fail)" grep -q '^| office | odom-none | .* | ≤ 2x ✗ |' "$tmp/R.md"
 check "the simulate options are in the row" grep -q '^| office | heading-bias | 0.002 rad/m | `--odom-rot-bias 0.002` |' "$tmp/R.md"
 check "both sections, logs first" test "$(grep -n 'robustness, logs -->' "$tmp/R.md" | head -1 | cut -d: -f1)" -lt "$(grep -n 'robustness, sim -->' "$tmp/R.md" | head -1 | cut -d: -f1)"
 check "the logs section is kept" grep -q "^| mit-killian | 30 | 0-1 | $s30 |" "$tmp/R.md"

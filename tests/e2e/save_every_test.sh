@@ -27,7 +27,12 @@ outputs_complete() {
     grep -q 'image: map.pgm' "$d/map.yaml" && trajectory_complete "$d/trajectory.txt" &&
     summary_complete "$d/summary.json"
 }
-saves_of() { sed -n 's/.*"count": \([0-9]*\).*/\1/p' "$1/summary.json" | head -n 1; }
+# summary.json's save.count (0 while there is none; other objects have counts too).
+saves_of() {
+  python3 -c 'import json, sys
+try: print(json.load(open(sys.argv[1]))["save"]["count"])
+except Exception: print(0)' "$1/summary.json"
+}
 
 "$bin" simulate --out "$tmp/long.clf" --duration 600 --seed 4 > /dev/null 2>&1
 check "simulate writes the log" test -s "$tmp/long.clf"

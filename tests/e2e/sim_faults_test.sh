@@ -70,19 +70,10 @@ check "$case: every relation matched" \
   test "$(json "$tmp/$case/eval.json" "j['matched'] == j['relations'] > 50")" = True
 ref=$(json "$work/reference/eval.json" "f\"{j['trans_m']['mean']:.5f}\"")
 err=$(json "$tmp/$case/eval.json" "f\"{j['trans_m']['mean']:.5f}\"")
-if [ "$case" = odom-none ]; then
-  # Without odometry the filter cannot map yet (odometry that never moves never
-  # crosses the update thresholds: one update, the error is the relations'
-  # size); the run must complete with a result that says so. Once the per-scan
-  # tracker maps without odometry, its bound goes here: within 2x of the
-  # reference, as in the full matrix.
-  updates=$(json "$tmp/$case/map/summary.json" "j['filter']['updates']")
-  check "odom-none: summary.json counts the updates ($updates)" test -n "$updates"
-  check "odom-none: eval gives a finite error ($err m, fault-free $ref m)" \
-    test "$(python3 -c "import math; print(math.isfinite($err))")" = True
-else
-  bound=$(python3 -c "print(f'{$ratio * $ref + $slack_m:.4f}')")
-  check "$case: error $err m within $ratio x the fault-free $ref m + $slack_m m ($bound m)" \
-    test "$(python3 -c "print($err <= $bound)")" = True
-fi
+# Without odometry the per-scan tracker is the odometry (laser-only): the
+# bound of the full matrix is 2x the reference.
+[ "$case" = odom-none ] && ratio=2.0
+bound=$(python3 -c "print(f'{$ratio * $ref + $slack_m:.4f}')")
+check "$case: error $err m within $ratio x the fault-free $ref m + $slack_m m ($bound m)" \
+  test "$(python3 -c "print($err <= $bound)")" = True
 finish
