@@ -46,20 +46,24 @@ NodeCounters MappingSession::with_rss(NodeCounters counters) const {
 }
 
 HealthReport MappingSession::health() const {
-  return assess_health(health_inputs(pipeline_.filter().stats(), pipeline_.loop_closer().stats()));
+  HealthInputs in = health_inputs(pipeline_.filter().stats(), pipeline_.loop_closer().stats());
+  in.tracker_scans = pipeline_.tracker().stats().scans;
+  in.tracker_corrections = pipeline_.tracker().stats().disagreements;
+  return assess_health(in);
 }
 
 bool MappingSession::process(const LaserScan& scan, NodeCounters counters) {
   if (!out_of_memory_.empty()) throw std::logic_error("MappingSession::process after running out of memory");
+  ++scans_offered_;
   try {
     process_scan(scan, counters);
   } catch (const std::bad_alloc&) {
-    // In the filter's update, or in what follows it here (the publisher
+    // In the tracker, the filter's update, or in what follows it here (the publisher
     // renders the best map). Nothing in this handler allocates; what the
     // other particles held makes room for rendering the best one's map in
     // finish().
     char what[kOutOfMemoryTextBytes];
-    std::snprintf(what, sizeof what, "scan %zu (%zu particles, RSS %.0f MiB)", pipeline_.filter().stats().scans,
+    std::snprintf(what, sizeof what, "scan %zu (%zu particles, RSS %.0f MiB)", scans_offered_,
                   pipeline_.filter().particles().size(), static_cast<double>(current_rss_bytes()) / 1048576.0);
     out_of_memory_.assign(what);
     pipeline_.filter().keep_only_best();
@@ -104,6 +108,8 @@ RunSummary MappingSession::run_summary(const nlohmann::json& source_summary, dou
   r.seed = config_.seed;
   r.memory_budget_bytes = config_.memory_budget_bytes;
   r.max_update_with_loop_closure_s = pipeline_.max_update_s();
+  r.tracker_enabled = config_.scan_tracker;
+  r.tracker = pipeline_.tracker().stats();
   r.loop_closure_enabled = config_.loop_closure;
   r.loop = pipeline_.loop_closer().stats();
   r.closures = pipeline_.loop_closer().closures();
