@@ -15,8 +15,10 @@ LiveInput::LiveInput(const LiveInputOptions& options)
   if (!lcm_->good())
     throw std::runtime_error("LCM cannot start on '" +
                              (options.lcm_url.empty() ? std::string("the default URL") : options.lcm_url) + "'");
-  lcm_->subscribe(options_.laser_channel, &LiveInput::on_laser, this);
-  lcm_->subscribe(options_.odometry_channel, &LiveInput::on_odometry, this);
+  lcm_->subscribe(options_.laser_channel, &LiveInput::on_laser, this)
+      ->setQueueCapacity(options_.laser_queue_messages);
+  lcm_->subscribe(options_.odometry_channel, &LiveInput::on_odometry, this)
+      ->setQueueCapacity(options_.odometry_queue_messages);
   thread_ = std::thread([this] { receive_loop(); });
 }
 

@@ -40,6 +40,12 @@ struct LiveInputOptions : ScanPairingParams {
   std::string laser_channel = "LIDAR";  // bot_core.planar_lidar_t
   std::string odometry_channel = "POSE";  // bot_core.pose_t
   Pose2 laser_offset;                   // laser pose in the robot frame
+  // How many received messages of each channel LCM holds for the receive
+  // thread (LCM's default is 30: 30 ms of a 1 kHz odometry, which a receive
+  // thread kept off a busy board's cores for that long would lose). Bounded:
+  // a laser message is up to a few kB.
+  int laser_queue_messages = 200;
+  int odometry_queue_messages = 2000;
   // Called with every odometry message the buffer accepts, on the receive
   // thread, outside LiveInput's lock; it must not block (RobotPosePublisher).
   // `restarted`: the odometry's clock jumped and the stream began again here.

@@ -537,5 +537,28 @@ TEST(LcmLoopbackTest, RobotPoseFollowsEveryOdometryMessage) {
   EXPECT_NEAR(got[0].covariance[4], 0.1 * 0.1, 1e-12);  // srr x 1 m along the map's y
 }
 
+// A receive thread held up (here by its own callback, on a busy board by
+// the scheduler) while a fast odometry stream goes on: LCM keeps what arrives
+// meanwhile, up to odometry_queue_messages, instead of its default 30.
+TEST(LcmLoopbackTest, LiveInputKeepsTheOdometryThatArrivesWhileItsThreadIsHeldUp) {
+  LiveInputOptions o;
+  o.lcm_url = test_url(7);
+  std::atomic<int> seen{0};
+  o.on_odometry = [&seen](const OdometryMessage&, bool) {
+    if (seen++ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  };
+  LiveInput input(o);
+  lcm::LCM tx(o.lcm_url);
+  ASSERT_TRUE(tx.good());
+  const int messages = 400;  // 0.4 s of a 1 kHz stream, sent at once
+  ASSERT_LT(messages, o.odometry_queue_messages);
+  for (int i = 0; i < messages; ++i) {
+    bot_core::pose_t p = odometry(1000000 + 1000 * i, 0.001 * i);
+    tx.publish("POSE", &p);
+  }
+  EXPECT_TRUE(eventually([&] { return input.stats().odometry_messages == messages; }))
+      << input.stats().odometry_messages << " of " << messages;
+}
+
 }  // namespace
 }  // namespace rbpf
