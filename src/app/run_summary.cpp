@@ -45,7 +45,8 @@ nlohmann::json run_summary_json(const RunSummary& run) {
                  {"matching", s.phases.matching_s},
                  {"weighting", s.phases.weighting_s},
                  {"resampling", s.phases.resampling_s},
-                 {"map_update", s.phases.map_update_s}};
+                 {"map_update", s.phases.map_update_s},
+                 {"tracker", run.tracker.time_s}};
   const LoopStats& ls = run.loop;
   const RefinementStats& refinement = run.refinement;
   const TrackerStats& t = run.tracker;
@@ -53,8 +54,7 @@ nlohmann::json run_summary_json(const RunSummary& run) {
                   {"searches", t.searches}, {"searches_taken", t.searches_taken},
                   {"odometry_faults", t.odometry_faults}, {"disagreements", t.disagreements},
                   {"passed_on", t.passed_on}, {"laser_only", t.laser_only},
-                  {"max_correction_m", t.max_correction_m}, {"max_correction_rad", t.max_correction_rad},
-                  {"time_s", t.time_s}};
+                  {"max_correction_m", t.max_correction_m}, {"max_correction_rad", t.max_correction_rad}};
   j["loop_closure"] = {{"enabled", run.loop_closure_enabled},
                        {"searches", ls.searches},
                        {"found", ls.found},

@@ -81,7 +81,13 @@ TEST(RunSummaryTest, DerivedValuesAreWorkedOutFromTheCounters) {
   run.memory.trajectory_bytes = 3;
   run.memory.scan_record_bytes = 4;
   run.memory.back_end_bytes = 5;
+  run.tracker.time_s = 0.125;
+  run.tracker.disagreements = 7;
   const nlohmann::json j = run_summary_json(run);
+  // Measured times only under time_s (what the determinism check strips).
+  EXPECT_DOUBLE_EQ(j["time_s"]["tracker"].get<double>(), 0.125);
+  EXPECT_FALSE(j["tracker"].contains("time_s"));
+  EXPECT_EQ(j["tracker"]["disagreements"], 7);
   EXPECT_DOUBLE_EQ(j["update_ms"]["mean"].get<double>(), 500.0);
   EXPECT_DOUBLE_EQ(j["update_ms"]["max"].get<double>(), 250.0);
   EXPECT_DOUBLE_EQ(j["update_ms"]["max_with_loop_closure"].get<double>(), 750.0);
