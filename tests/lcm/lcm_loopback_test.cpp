@@ -550,11 +550,15 @@ TEST(LcmLoopbackTest, LiveInputKeepsTheOdometryThatArrivesWhileItsThreadIsHeldUp
   LiveInput input(o);
   lcm::LCM tx(o.lcm_url);
   ASSERT_TRUE(tx.good());
-  const int messages = 400;  // 0.4 s of a 1 kHz stream, sent at once
+  // A 1 kHz stream for 0.4 s, paced (a burst of hundreds at once would fill
+  // the kernel's socket buffer, which is not what this tests): about 300 of
+  // them arrive while the thread is held up.
+  const int messages = 400;
   ASSERT_LT(messages, o.odometry_queue_messages);
   for (int i = 0; i < messages; ++i) {
     bot_core::pose_t p = odometry(1000000 + 1000 * i, 0.001 * i);
     tx.publish("POSE", &p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   EXPECT_TRUE(eventually([&] { return input.stats().odometry_messages == messages; }))
       << input.stats().odometry_messages << " of " << messages;
