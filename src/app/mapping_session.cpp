@@ -109,6 +109,7 @@ RunSummary MappingSession::run_summary(const nlohmann::json& source_summary, dou
   r.memory_budget_bytes = config_.memory_budget_bytes;
   r.max_update_with_loop_closure_s = pipeline_.max_update_s();
   r.tracker_enabled = config_.scan_tracker;
+  r.tracker_corrects_odometry = config_.tracker_corrects_odometry;
   r.tracker = pipeline_.tracker().stats();
   r.loop_closure_enabled = config_.loop_closure;
   r.loop = pipeline_.loop_closer().stats();

@@ -50,10 +50,10 @@ nlohmann::json run_summary_json(const RunSummary& run) {
   const LoopStats& ls = run.loop;
   const RefinementStats& refinement = run.refinement;
   const TrackerStats& t = run.tracker;
-  j["tracker"] = {{"enabled", run.tracker_enabled}, {"scans", t.scans}, {"unmatched", t.unmatched},
+  j["tracker"] = {{"enabled", run.tracker_enabled}, {"corrects_odometry", run.tracker_corrects_odometry}, {"scans", t.scans}, {"unmatched", t.unmatched},
                   {"searches", t.searches}, {"searches_taken", t.searches_taken},
                   {"odometry_faults", t.odometry_faults}, {"disagreements", t.disagreements},
-                  {"passed_on", t.passed_on}, {"laser_only", t.laser_only},
+                  {"passed_on", t.passed_on}, {"wheel_odometry", t.wheel_odometry}, {"laser_only", t.laser_only},
                   {"max_correction_m", t.max_correction_m}, {"max_correction_rad", t.max_correction_rad}};
   j["loop_closure"] = {{"enabled", run.loop_closure_enabled},
                        {"searches", ls.searches},

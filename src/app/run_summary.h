@@ -42,6 +42,7 @@ struct RunSummary {
   double max_update_with_loop_closure_s = 0.0;  // the pipeline's longest update, back-end included
   // The per-scan tracker (scan_tracker).
   bool tracker_enabled = false;
+  bool tracker_corrects_odometry = false;
   TrackerStats tracker;
   // The back-end.
   bool loop_closure_enabled = false;

@@ -104,6 +104,8 @@ const std::vector<ConfigField>& config_fields() {
        closed(0, 10, "in [0, 10]"), kNone},
       // --- per-scan tracker (ScanTrackerOptions)
       {"scan_tracker", &S::scan_tracker, "match every scan and give the filter the laser-corrected odometry", kNone, 0},
+      {"tracker_corrects_odometry", &S::tracker_corrects_odometry,
+       "tracker: correct moving wheel odometry too (off: only where the log has none)", kNone, 0},
       {"tracker_disagreement_m", &S::tracker_disagreement_m, "tracker: a correction above this disagrees [m]",
        above(0, "> 0 m"), kNone},
       {"tracker_disagreement_rad", &S::tracker_disagreement_rad, "tracker: a correction above this disagrees [rad]",

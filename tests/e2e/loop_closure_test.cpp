@@ -131,7 +131,8 @@ TEST(LoopClosure, AFastTurnThatLosesSixtyDegreesStaysRightOnlyWithTheLocalGuard)
   }
 }
 
-// The same 60 degrees lost, with the per-scan tracker (the defaults): each
+// The same 60 degrees lost, with the per-scan tracker correcting the wheel
+// odometry (tracker_corrects_odometry): each
 // scan of the turn is matched as it comes, so every one brings back its own
 // few degrees, within the climb's reach, and the filter never sees the loss:
 // no guard search is needed, by the filter or by the tracker.
@@ -144,6 +145,7 @@ TEST(LoopClosure, AFastTurnThatLosesSixtyDegreesIsTakenBackScanByScanByTheTracke
   simulate(sim, dir.file("t.clf"), dir.file("t.gt.txt"), dir.file("t.relations"));
   SlamConfig tracked = config(true, 1);
   tracked.tracking_guard = false;
+  tracked.tracker_corrects_odometry = true;
   ASSERT_TRUE(tracked.scan_tracker);
   const test::PipelineResult r = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), tracked);
   std::printf("60 deg loss, simulator seed 1: the tracker without any guard %.4f m\n", r.eval.trans_m.mean);

@@ -26,10 +26,16 @@ ScanTracker::ScanTracker(const ScanTrackerOptions& options, const ParticleFilter
       matcher_(filter),
       guard_(filter, filter, filter),
       motion_(filter),
+      corrects_odometry_(options.tracker_corrects_odometry),
       likelihood_gain_(1.0 / (filter.ogain * (filter.ogain_particles > 0 ? filter.ogain_particles : filter.particles))) {}
 
 Pose2 ScanTracker::pass_on(const LaserScan& scan, const Pose2& step) {
   ++stats_.passed_on;
+  if (!corrected_) {  // the raw odometry's frame still: its own pose, bit for bit
+    last_raw_ = last_output_ = scan.odometry;
+    last_step_ = step;
+    return last_output_;
+  }
   last_output_ = compose(last_output_, step);
   last_step_ = step;
   last_raw_ = scan.odometry;
@@ -59,6 +65,20 @@ Pose2 ScanTracker::track(const LaserScan& scan, const GridMap* map, const Pose2&
   }
   last_time_s_ = scan.timestamp_s;
   last_dt_s_ = dt_s;
+  if (!laser_only && !corrects_odometry_) {
+    // Wheel odometry, left as it is: the scan's own while nothing was
+    // corrected (a log's first still scans), else its increments composed on.
+    ++stats_.wheel_odometry;
+    if (!corrected_) {
+      last_raw_ = last_output_ = scan.odometry;
+      last_step_ = raw_step;
+      return last_output_;
+    }
+    last_output_ = compose(last_output_, raw_step);
+    last_step_ = raw_step;
+    last_raw_ = scan.odometry;
+    return last_output_;
+  }
   if (map == nullptr || std::hypot(raw_step.x, raw_step.y) > max_jump_m_) return pass_on(scan, raw_step);
 
   const Stopwatch watch;
@@ -116,6 +136,7 @@ Pose2 ScanTracker::track(const LaserScan& scan, const GridMap* map, const Pose2&
   last_output_ = compose(last_output_, corrected_step);
   last_step_ = corrected_step;
   last_raw_ = scan.odometry;
+  corrected_ = true;
   stats_.time_s += watch.seconds();
   return last_output_;
 }

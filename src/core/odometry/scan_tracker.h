@@ -63,6 +63,13 @@ namespace rbpf {
 // The tracker's parameters, the only copy of their defaults.
 struct ScanTrackerOptions {
   bool scan_tracker = true;
+  // Also correct wheel odometry that moves. Off by default: the tracker then
+  // acts only where a log has no odometry (laser-only) and passes moving
+  // odometry through untouched. The correction feeds back on itself (the map
+  // it matches on is made from the poses it corrected), and on a benchmark log
+  // at a high particle count it drove the map off where the plain filter did
+  // not (docs/design/tracker.md, "Wheel odometry").
+  bool tracker_corrects_odometry = false;
   // A scan whose correction (û_t against u_t) exceeds either counts as a
   // disagreement with the odometry (reported, never acted on): a correction
   // of a map cell or two is the match's own jitter.
@@ -78,6 +85,7 @@ struct TrackerStats {
   size_t odometry_faults = 0;  // ... where the odometry disagreed beyond its noise (Σ uninformative)
   size_t disagreements = 0;  // ... whose correction exceeded tracker_disagreement_m or _rad
   size_t passed_on = 0;      // scans passed on untracked (first scan, no map, jump, bad input)
+  size_t wheel_odometry = 0; // moving odometry passed through (tracker_corrects_odometry off)
   bool laser_only = false;   // the odometry never moved: constant-velocity prediction
   double max_correction_m = 0.0;
   double max_correction_rad = 0.0;
@@ -123,6 +131,8 @@ class ScanTracker {
   ScanMatcher matcher_;
   TrackingGuard guard_;
   MotionModel motion_;
+  bool corrects_odometry_;
+  bool corrected_ = false;  // an output differed from the raw odometry: its frame is the tracker's
   double likelihood_gain_;  // the filter's weight gain (ParticleFilter::weight_gain at N = particles)
   TrackerStats stats_;
 

@@ -121,6 +121,7 @@ std::vector<Pose2> errors_after_a_lossy_turn(ScanTracker& tracker, double lost_d
 
 TEST(ScanTrackerTest, RecoversATwentyFiveDegreeRotationErrorInAHandBuiltRoom) {
   SlamConfig config;
+  config.tracker_corrects_odometry = true;
   ScanTracker tracker(config, config);
   const std::vector<Pose2> e = errors_after_a_lossy_turn(tracker, 25.0, 0.0, 5);
   // The turn's scan takes most of the loss back at once (the odometry's
@@ -138,6 +139,7 @@ TEST(ScanTrackerTest, RecoversATwentyFiveDegreeRotationErrorInAHandBuiltRoom) {
 // 50 degrees and 0.3 m lost: beyond the climb's reach, within the guard's window.
 TEST(ScanTrackerTest, ALossBeyondTheClimbsReachIsFoundByTheGuardsSearch) {
   SlamConfig config;
+  config.tracker_corrects_odometry = true;
   ScanTracker tracker(config, config);
   const std::vector<Pose2> e = errors_after_a_lossy_turn(tracker, 50.0, 0.3, 5);
   EXPECT_LT(std::fabs(e.back().theta), 0.5 * kDeg);
@@ -168,6 +170,7 @@ std::vector<Pose2> corridor_steps(ScanTracker& tracker, double drift_m) {
 
 TEST(ScanTrackerTest, KeepsTheOdometryAlongAFeaturelessCorridor) {
   SlamConfig config;
+  config.tracker_corrects_odometry = true;
   ScanTracker tracker(config, config);
   // Along the corridor the laser knows nothing: the odometry's 0.4 m stay,
   // though the truth is 0.3. Across it the laser pulls towards the axis.
@@ -202,6 +205,7 @@ TEST(ScanTrackerTest, WithoutOdometryTracksAtConstantVelocity) {
 TEST(ScanTrackerTest, PassesOnTheFirstScanAJumpAndScansWithoutAMap) {
   const World world = room();
   SlamConfig config;
+  config.tracker_corrects_odometry = true;
   config.max_odometry_jump_m = 1.0;
   ScanTracker tracker(config, config);
   const Pose2 a{3.0, 6.0, 0.0}, b{3.1, 6.0, 0.0};
@@ -219,6 +223,7 @@ TEST(ScanTrackerTest, PassesOnTheFirstScanAJumpAndScansWithoutAMap) {
 TEST(ScanTrackerTest, AScanTheFilterRejectsLeavesTheTrackerAsItWas) {
   const World world = room();
   SlamConfig config;
+  config.tracker_corrects_odometry = true;
   ScanTracker tracker(config, config);
   const Pose2 a{3.0, 6.0, 0.0};
   tracker.track(world.scan(a, a, 0.0), &world.map, a);
@@ -230,6 +235,31 @@ TEST(ScanTrackerTest, AScanTheFilterRejectsLeavesTheTrackerAsItWas) {
   const Pose2 out = tracker.track(world.scan(b, b, 0.2), &world.map, a);
   EXPECT_NEAR(b.x, out.x, 0.01);
   EXPECT_EQ(1u, tracker.stats().scans);
+}
+
+// The default: moving wheel odometry is left to the filter, bit for bit (a
+// 25-degree loss goes through), and nothing is matched; a log's first still
+// scans are tracked as laser-only until the odometry moves.
+TEST(ScanTrackerTest, ByDefaultMovingOdometryPassesThroughUntouched) {
+  const World world = room();
+  SlamConfig config;
+  ASSERT_FALSE(config.tracker_corrects_odometry);
+  ScanTracker tracker(config, config);
+  const Pose2 a{5.5, 6.0, 0.0};
+  expect_same(a, tracker.track(world.scan(a, a, 0.0), &world.map, a));
+  Pose2 previous = a;
+  for (int k = 1; k <= 8; ++k) {
+    const Pose2 truth{5.5 + 0.05 * k, 6.0, 0.0};
+    const Pose2 odometry{truth.x, truth.y, k == 8 ? -25.0 * kDeg : 0.0};
+    const Pose2 out = tracker.track(world.scan(truth, odometry, 0.1 * k), &world.map, previous);
+    EXPECT_EQ(odometry.x, out.x);
+    EXPECT_EQ(odometry.y, out.y);
+    EXPECT_EQ(odometry.theta, out.theta);
+    previous = out;
+  }
+  EXPECT_EQ(0u, tracker.stats().scans);
+  EXPECT_EQ(8u, tracker.stats().wheel_odometry);
+  EXPECT_FALSE(tracker.stats().laser_only);
 }
 
 // fuse() on numbers worked out by hand: Σ = diag(σ²), I diagonal, so each
