@@ -5,7 +5,10 @@
 # Installs what it needs (cross g++, qemu-user, file), unpacks the target
 # sysroot (tools/ci/sysroot.sh), configures and builds with the CMake preset of
 # that name into build-ARCH/, runs ctest without the benchmark-log tests
-# (label "dataset": hours under emulation), then packages the .deb, unpacks it
+# (label "dataset": hours under emulation) and without the accuracy runs of
+# the simulated faults and of results.py (sim_fault_*, results_*: the same
+# code's accuracy, checked by the host builds; ten minutes under qemu), then
+# packages the .deb, unpacks it
 # into a scratch root and maps a short simulated run with the packaged binary.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -51,8 +54,8 @@ if [ "$target" = atom ]; then
 fi
 
 if [ "$build_only" -eq 0 ]; then
-  phase "ctest under emulation (without label dataset)"
-  ctest --preset "$target" -j "$jobs"
+  phase "ctest under emulation (without label dataset, sim_fault_*, results_*)"
+  ctest --preset "$target" -j "$jobs" -E '^(sim_fault_|results_)'
 fi
 
 phase "package and run the packaged binary"
