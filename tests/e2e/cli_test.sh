@@ -31,7 +31,7 @@ check "eval prints the translational error" contains "$tmp/eval.out" 'translatio
 check "a clean run's health is ok" contains "$tmp/out/summary.json" '"verdict": "ok"'
 check "a clean run prints no health warning" test "$(grep -c 'the run looks' "$tmp/map.out")" -eq 0
 "$bin" simulate --out "$tmp/sim/still.clf" --duration 60 --odom none > /dev/null 2>&1
-"$bin" map "$tmp/sim/still.clf" --out "$tmp/laser" --particles 8 --quiet > "$tmp/laser.out" 2>&1
+"$bin" map "$tmp/sim/still.clf" --out "$tmp/laser" --particles 8 --quiet --set scan_tracker=true > "$tmp/laser.out" 2>&1
 check "map without odometry exits 0" test $? -eq 0
 check "... the tracker is the odometry" contains "$tmp/laser/summary.json" '"laser_only": true'
 check "... and the run is ok" contains "$tmp/laser/summary.json" '"verdict": "ok"'

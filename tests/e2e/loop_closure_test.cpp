@@ -146,7 +146,7 @@ TEST(LoopClosure, AFastTurnThatLosesSixtyDegreesIsTakenBackScanByScanByTheTracke
   SlamConfig tracked = config(true, 1);
   tracked.tracking_guard = false;
   tracked.tracker_corrects_odometry = true;
-  ASSERT_TRUE(tracked.scan_tracker);
+  tracked.scan_tracker = true;
   const test::PipelineResult r = test::map_and_evaluate(dir.file("t.clf"), dir.file("t.relations"), tracked);
   std::printf("60 deg loss, simulator seed 1: the tracker without any guard %.4f m\n", r.eval.trans_m.mean);
   EXPECT_LT(r.eval.trans_m.mean, 0.05);  // without tracker or guard: > 0.1 (the test above)

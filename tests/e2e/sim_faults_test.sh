@@ -40,7 +40,10 @@ run_case() {
   # shellcheck disable=SC2086  # the options are words
   "$bin" simulate --out "$dir/office.clf" --duration $duration --seed $seed $options > "$dir/simulate.txt" 2>&1
   check "$case: simulate exits 0" test $? -eq 0
-  "$bin" map "$dir/office.clf" --out "$dir/map" --seed $seed --threads 1 > "$dir/map.txt" 2>&1
+  local map_options=""
+  [ "$case" = odom-none ] && map_options="--set scan_tracker=true"  # laser-only: the tracker is the odometry
+  # shellcheck disable=SC2086
+  "$bin" map "$dir/office.clf" --out "$dir/map" --seed $seed --threads 1 $map_options > "$dir/map.txt" 2>&1
   check "$case: map exits 0" test $? -eq 0
   check "$case: map wrote summary.json and trajectory.txt" test -s "$dir/map/summary.json" -a -s "$dir/map/trajectory.txt"
   "$bin" eval --relations "$dir/office.relations" "$dir/map/trajectory.txt" --json "$dir/eval.json" > "$dir/eval.txt" 2>&1

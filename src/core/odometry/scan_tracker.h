@@ -62,7 +62,7 @@ namespace rbpf {
 
 // The tracker's parameters, the only copy of their defaults.
 struct ScanTrackerOptions {
-  bool scan_tracker = true;
+  bool scan_tracker = false;  // off by default: laser-only runs ask for it (see tracker_corrects_odometry)
   // Also correct wheel odometry that moves. Off by default: the tracker then
   // acts only where a log has no odometry (laser-only) and passes moving
   // odometry through untouched. The correction feeds back on itself (the map
