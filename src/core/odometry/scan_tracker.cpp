@@ -31,14 +31,14 @@ ScanTracker::ScanTracker(const ScanTrackerOptions& options, const ParticleFilter
 
 Pose2 ScanTracker::pass_on(const LaserScan& scan, const Pose2& step) {
   ++stats_.passed_on;
-  if (!corrected_) {  // the raw odometry's frame still: its own pose, bit for bit
-    last_raw_ = last_output_ = scan.odometry;
-    last_step_ = step;
-    return last_output_;
-  }
-  last_output_ = compose(last_output_, step);
+  return hand_on(scan, step);
+}
+
+Pose2 ScanTracker::hand_on(const LaserScan& scan, const Pose2& step) {
   last_step_ = step;
   last_raw_ = scan.odometry;
+  // The raw odometry's frame still: its own pose, bit for bit.
+  last_output_ = corrected_ ? compose(last_output_, step) : scan.odometry;
   return last_output_;
 }
 
@@ -65,19 +65,9 @@ Pose2 ScanTracker::track(const LaserScan& scan, const GridMap* map, const Pose2&
   }
   last_time_s_ = scan.timestamp_s;
   last_dt_s_ = dt_s;
-  if (!laser_only && !corrects_odometry_) {
-    // Wheel odometry, left as it is: the scan's own while nothing was
-    // corrected (a log's first still scans), else its increments composed on.
+  if (!laser_only && !corrects_odometry_) {  // wheel odometry, left as it is
     ++stats_.wheel_odometry;
-    if (!corrected_) {
-      last_raw_ = last_output_ = scan.odometry;
-      last_step_ = raw_step;
-      return last_output_;
-    }
-    last_output_ = compose(last_output_, raw_step);
-    last_step_ = raw_step;
-    last_raw_ = scan.odometry;
-    return last_output_;
+    return hand_on(scan, raw_step);
   }
   if (map == nullptr || std::hypot(raw_step.x, raw_step.y) > max_jump_m_) return pass_on(scan, raw_step);
 

@@ -123,6 +123,8 @@ class ScanTracker {
 
  private:
   Pose2 pass_on(const LaserScan& scan, const Pose2& step);
+  // The odometry's step handed on uncorrected (the scan's own pose while nothing was corrected).
+  Pose2 hand_on(const LaserScan& scan, const Pose2& step);
 
   ScanTrackerOptions options_;
   SensorOptions sensor_;
